@@ -1,0 +1,273 @@
+//! Error terms -> the 78 system coefficients AA0..CL12 of the laboratory
+//! equations (Figure 3 / Appendix B Figure 2-1).
+//!
+//! Rather than 78 hand-typed formulas, every coefficient is obtained from the
+//! sensor model itself, so that the same few lines serve every coefficient,
+//! every arm length and every model:
+//!
+//! * a sensor at `q = p + d` (nominal position `p = rho_i u_i`, location error
+//!   `d = (S_ij1, S_ij2, S_ij3)`) on a rigid body sees
+//!   `a(q) = a0 + wdot x q + w x (w x q)` (equation A1-13 / A1-26);
+//! * it reports `Q = E_ij0 + (u_j + e) . a(q)` with `e = (E_ij1, E_ij2, E_ij3)`
+//!   (equations A1-23..A1-25);
+//! * the package combines the nine outputs as in A1-17..A1-19 (angular) and
+//!   Appendix A3 (linear: the three origin sensors).
+//!
+//! `(u_j + e) . a(q)` is exactly linear in the 13 regressors `1, wdot, w_a w_b,
+//! a0` and bilinear in `(u_j + e, p + d)`; its coefficients are written out in
+//! [`regressors`]. The nominal part `(u_j, p)` of the combination is the
+//! identity (that is what A1-17..A1-19 are built for) and is left out, so a
+//! coefficient is computed from its error terms alone, without cancellation.
+//!
+//! Three models differ only in the products of a location error with a
+//! sensitivity error (`e` with `d`):
+//!
+//! * [`Model::Exact`] keeps them everywhere. The laboratory equations are then
+//!   exact for a rigid body carrying nine sensors of model A1-23..A1-25. They
+//!   are the `delta*epsilon` terms of Table A1-2 (angular) and Table A3-2
+//!   (linear).
+//! * [`Model::FirstOrder`] is Appendix B Figure 2-2 with its slips repaired:
+//!   it drops the products in the angular channels (Figure 2-2 does) and keeps
+//!   them in the linear ones (Figure 2-2 and Table A3-2 do).
+//! * [`Model::Report`] is Figure 2-2 exactly as printed, including the three
+//!   places where it contradicts the kinematics (AA2, BA1, CA0; see
+//!   docs/DEVIATIONS.md), so that the report's own coefficient values can be
+//!   reproduced.
+
+use crate::error_terms::{Arms, ErrorTerms, Sensor};
+use crate::Vec3;
+
+/// Number of coefficients per channel: bias, 3 angular accelerations, 6
+/// angular-velocity products, 3 linear accelerations.
+pub const PER_CHANNEL: usize = 13;
+
+/// Which coefficient model to build from error terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Model {
+    /// Rigid-body kinematics with the sensor model A1-23..A1-25, nothing
+    /// neglected (Table A1-2 and A3-2 including their product terms).
+    #[default]
+    Exact,
+    /// Figure 2-2 repaired: first order in the angular channels, exact in the
+    /// linear ones.
+    FirstOrder,
+    /// Figure 2-2 as printed in the report (with its AA2, BA1 and CA0 slips).
+    Report,
+}
+
+impl Model {
+    /// Parses `exact`, `first-order` or `report`.
+    pub fn parse(s: &str) -> Option<Model> {
+        match s {
+            "exact" => Some(Model::Exact),
+            "first-order" => Some(Model::FirstOrder),
+            "report" => Some(Model::Report),
+            _ => None,
+        }
+    }
+}
+
+/// The six output channels of the laboratory equations, in the order of
+/// Figure 3 (angular x, y, z, linear x, y, z).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Channel {
+    /// Measured angular acceleration about x (coefficients AA0..AA12).
+    AA,
+    /// Measured angular acceleration about y (BA0..BA12).
+    BA,
+    /// Measured angular acceleration about z (CA0..CA12).
+    CA,
+    /// Measured linear acceleration along x (AL0..AL12).
+    AL,
+    /// Measured linear acceleration along y (BL0..BL12).
+    BL,
+    /// Measured linear acceleration along z (CL0..CL12).
+    CL,
+}
+
+impl Channel {
+    /// The six channels in Figure 3 order.
+    pub const ALL: [Channel; 6] = [
+        Channel::AA,
+        Channel::BA,
+        Channel::CA,
+        Channel::AL,
+        Channel::BL,
+        Channel::CL,
+    ];
+
+    /// Position of the channel in a six-vector.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The coefficient prefix, e.g. `"AA"`.
+    pub const fn prefix(self) -> &'static str {
+        match self {
+            Channel::AA => "AA",
+            Channel::BA => "BA",
+            Channel::CA => "CA",
+            Channel::AL => "AL",
+            Channel::BL => "BL",
+            Channel::CL => "CL",
+        }
+    }
+}
+
+/// The 78 system coefficients, `rows[channel][k]` = `<prefix><k>` (e.g.
+/// `rows[0][9]` is AA9), with `k` = 0 bias, 1..3 wdot x/y/z, 4..9 the products
+/// wx^2 wy^2 wz^2 wxwy wxwz wywz, 10..12 linear x/y/z (Figure 3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// Coefficients by channel (Figure 3 order) and term.
+    pub rows: [[f64; PER_CHANNEL]; 6],
+}
+
+impl Coefficients {
+    /// All coefficients zero: a perfect package.
+    pub const fn zero() -> Coefficients {
+        Coefficients {
+            rows: [[0.0; PER_CHANNEL]; 6],
+        }
+    }
+
+    /// Coefficient `<prefix><k>` of a channel.
+    pub fn get(&self, c: Channel, k: usize) -> f64 {
+        self.rows[c.index()][k]
+    }
+
+    /// The report's name of coefficient `k` of channel `c`, e.g. `AA10`.
+    pub fn name(c: Channel, k: usize) -> String {
+        format!("{}{}", c.prefix(), k)
+    }
+
+    /// Looks a coefficient up by its report name (`"BA5"`).
+    pub fn by_name(&self, name: &str) -> Option<f64> {
+        let c = Channel::ALL
+            .iter()
+            .find(|c| name.starts_with(c.prefix()))?;
+        let k: usize = name[2..].parse().ok()?;
+        (k < PER_CHANNEL).then(|| self.get(*c, k))
+    }
+
+    /// Builds the coefficients of a package from its error terms.
+    pub fn from_error_terms(terms: &ErrorTerms, model: Model) -> Coefficients {
+        let arms = terms.arms;
+        // Error part of each sensor's 13-term row, split into its first-order
+        // part and the location x sensitivity product.
+        let mut first = [[0.0; PER_CHANNEL]; 9];
+        let mut product = [[0.0; PER_CHANNEL]; 9];
+        for s in Sensor::ALL {
+            (first[s.row()], product[s.row()]) = sensor_error_rows(terms, s);
+        }
+        // Figure 2-2 drops the products in the angular channels (also those
+        // entering through the origin sensors); every model keeps them in the
+        // linear channels, as Figure 2-2 and Table A3-2 do.
+        let angular_products = model == Model::Exact;
+        let ang = |s: Sensor, k: usize| {
+            let p = if angular_products { product[s.row()][k] } else { 0.0 };
+            first[s.row()][k] + p
+        };
+        let lin = |s: Sensor, k: usize| first[s.row()][k] + product[s.row()][k];
+        let (r1, r2, r3) = (arms.of(1), arms.of(2), arms.of(3));
+        let mut out = Coefficients::zero();
+        for k in 0..PER_CHANNEL {
+            // A1-17..A1-19 (= A1-33..A1-35).
+            out.rows[0][k] = (ang(Sensor::Y3, k) - ang(Sensor::O3, k)) / (2.0 * r2)
+                - (ang(Sensor::Z2, k) - ang(Sensor::O2, k)) / (2.0 * r3);
+            out.rows[1][k] = (ang(Sensor::Z1, k) - ang(Sensor::O1, k)) / (2.0 * r3)
+                - (ang(Sensor::X3, k) - ang(Sensor::O3, k)) / (2.0 * r1);
+            out.rows[2][k] = (ang(Sensor::X2, k) - ang(Sensor::O2, k)) / (2.0 * r1)
+                - (ang(Sensor::Y1, k) - ang(Sensor::O1, k)) / (2.0 * r2);
+            // Appendix A3: the linear outputs are the origin sensors.
+            out.rows[3][k] = lin(Sensor::O1, k);
+            out.rows[4][k] = lin(Sensor::O2, k);
+            out.rows[5][k] = lin(Sensor::O3, k);
+        }
+        if model == Model::Report {
+            apply_report_slips(&mut out, terms);
+        }
+        out
+    }
+}
+
+/// Nominal position of a location: the origin, or `rho_i` along axis `i`.
+pub fn nominal_position(arms: &Arms, location: usize) -> Vec3 {
+    let mut p = Vec3::zeros();
+    if location > 0 {
+        p[location - 1] = arms.of(location);
+    }
+    p
+}
+
+/// Unit vector of direction `j` = 1, 2, 3.
+fn unit(j: usize) -> Vec3 {
+    let mut u = Vec3::zeros();
+    u[j - 1] = 1.0;
+    u
+}
+
+/// The 13 coefficients of the rotational part of `v . a(q)`, that is of
+/// `v . (wdot x q + w x (w x q))` (A1-13 without the origin's `a0`), in the
+/// regressors
+/// `[1, wdot_x, wdot_y, wdot_z, wx^2, wy^2, wz^2, wx*wy, wx*wz, wy*wz, a0x, a0y, a0z]`;
+/// it is bilinear in `(v, q)` and leaves the constant and `a0` slots zero.
+///
+/// * `v . (wdot x q) = wdot . (q x v)`;
+/// * `v . (w x (w x q)) = (v.w)(w.q) - (v.q)|w|^2`, whose `w_a^2` coefficient is
+///   `v_a q_a - v.q` and whose `w_a w_b` coefficient is `v_a q_b + v_b q_a`.
+pub fn regressors(v: &Vec3, q: &Vec3) -> [f64; PER_CHANNEL] {
+    let qv = q.cross(v);
+    let vq = v.dot(q);
+    [
+        0.0,
+        qv.x,
+        qv.y,
+        qv.z,
+        v.x * q.x - vq,
+        v.y * q.y - vq,
+        v.z * q.z - vq,
+        v.x * q.y + v.y * q.x,
+        v.x * q.z + v.z * q.x,
+        v.y * q.z + v.z * q.y,
+        0.0,
+        0.0,
+        0.0,
+    ]
+}
+
+/// The error part of one sensor's output row: everything of
+/// `E_ij0 + (u_j + e) . a(p + d)` except the nominal `u_j . a(p)`, returned as
+/// (first-order part `E_ij0 + u_j . a(d) + e . a(p)`, product part `e . a(d)`).
+fn sensor_error_rows(terms: &ErrorTerms, s: Sensor) -> ([f64; PER_CHANNEL], [f64; PER_CHANNEL]) {
+    let p = nominal_position(&terms.arms, s.location());
+    let u = unit(s.direction());
+    let e = Vec3::from_fn(|k, _| terms.sensitivity(s, k + 1));
+    let d = Vec3::from_fn(|k, _| terms.location_error(s, k + 1));
+    let mut first = regressors(&u, &d);
+    for (r, x) in first.iter_mut().zip(regressors(&e, &p)) {
+        *r += x;
+    }
+    // The origin's acceleration reaches the sensor unchanged: `(u + e) . a0`,
+    // whose error part is `e . a0`.
+    first[0] += terms.bias(s);
+    first[10..].copy_from_slice(e.as_slice());
+    (first, regressors(&e, &d))
+}
+
+/// Applies the three slips of the printed Figure 2-2 to first-order
+/// coefficients (each difference checked against the printed formulas in the
+/// tests):
+///
+/// * AA2 is printed `-E321/2 + (S231 - S031)/(2R)`; kinematics gives
+///   `-(S231 - S031)/(2R)` (Table A1-2 shares the printed sign);
+/// * BA1 is printed `E312/2 + ...`; kinematics gives `-E312/2` (so does
+///   Table A1-2's B1, whose printed sign is also `+`);
+/// * CA0 is printed `(E120 - E010 - E210 + E010)/(2R)`: the second E010 should
+///   be E020 (Table A1-2's C0 has it right).
+fn apply_report_slips(c: &mut Coefficients, t: &ErrorTerms) {
+    let (r1, r2) = (t.arms.of(1), t.arms.of(2));
+    c.rows[0][2] += (t.s(2, 3, 1) - t.s(0, 3, 1)) / r2;
+    c.rows[1][1] += t.e(3, 1, 2);
+    c.rows[2][0] += t.e(0, 2, 0) / (2.0 * r1) - t.e(0, 1, 0) / (2.0 * r2);
+}

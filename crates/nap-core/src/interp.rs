@@ -1,0 +1,266 @@
+//! Sampled records as signals: a streaming window over the samples and a
+//! local Lagrange interpolation between them.
+//!
+//! The cubic through the four neighbouring samples is fourth-order accurate
+//! (its error is O(h^4)); it needs only a window of a few samples, so a record
+//! of any length streams in bounded memory. `Linear` is the report's EXTRAP
+//! (NAPLABG, Appendix C; NAPFLDEUL's FCT) kept for comparison. `Quintic`, the
+//! polynomial through six neighbours (sixth order), is offered for the cases
+//! where interpolation rather than integration limits the accuracy.
+
+use crate::constants::RECORD_SLACK;
+use crate::signal::Signal;
+use crate::Vec6;
+use std::collections::VecDeque;
+use thiserror::Error;
+
+/// Interpolation between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Interp {
+    /// Straight line between the two neighbours (the report's EXTRAP).
+    Linear,
+    /// Cubic through the four neighbouring samples (fourth order).
+    #[default]
+    Cubic,
+    /// Quintic through the six neighbouring samples (sixth order).
+    Quintic,
+}
+
+impl Interp {
+    /// Number of samples in the stencil.
+    pub const fn points(self) -> usize {
+        match self {
+            Interp::Linear => 2,
+            Interp::Cubic => 4,
+            Interp::Quintic => 6,
+        }
+    }
+
+    /// Parses `linear`, `cubic` or `quintic`.
+    pub fn parse(s: &str) -> Option<Interp> {
+        match s {
+            "linear" => Some(Interp::Linear),
+            "cubic" => Some(Interp::Cubic),
+            "quintic" => Some(Interp::Quintic),
+            _ => None,
+        }
+    }
+}
+
+/// Why a sampled record cannot give a value.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum StreamError<E> {
+    /// The underlying reader failed (it names its file and line).
+    #[error(transparent)]
+    Source(E),
+    /// The record holds no sample at all.
+    #[error("the record holds no samples")]
+    Empty,
+    /// A sample's time is not after the previous one.
+    #[error("sample {index}: time {t} does not increase (previous {previous})")]
+    NotIncreasing {
+        /// 0-based index of the sample in the record.
+        index: u64,
+        /// Its time.
+        t: f64,
+        /// The previous sample's time.
+        previous: f64,
+    },
+    /// A value was asked for outside the record.
+    #[error("time {t} lies outside the record ({first} .. {last})")]
+    OutOfRange {
+        /// Requested time.
+        t: f64,
+        /// First sample time.
+        first: f64,
+        /// Last sample time read so far (the record's end once exhausted).
+        last: f64,
+    },
+}
+
+/// A sampled record read through a sliding window; implements [`Signal`].
+///
+/// Samples come from an iterator of `(t, values)` (values in the crate's
+/// units); only the few around the requested time are kept.
+pub struct SampleStream<I, E>
+where
+    I: Iterator<Item = Result<(f64, Vec6), E>>,
+{
+    source: I,
+    interp: Interp,
+    window: VecDeque<(f64, Vec6)>,
+    exhausted: bool,
+    read: u64,
+    first: Option<f64>,
+    last_t: f64,
+}
+
+impl<I, E> SampleStream<I, E>
+where
+    I: Iterator<Item = Result<(f64, Vec6), E>>,
+{
+    /// A stream over `source`, interpolated with `interp`.
+    pub fn new(source: I, interp: Interp) -> Self {
+        SampleStream {
+            source,
+            interp,
+            window: VecDeque::with_capacity(16),
+            exhausted: false,
+            read: 0,
+            first: None,
+            last_t: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Time of the first sample (reads it if needed).
+    pub fn first_time(&mut self) -> Result<f64, StreamError<E>> {
+        if self.first.is_none() {
+            self.pull()?;
+        }
+        self.first.ok_or(StreamError::Empty)
+    }
+
+    /// Interval between the first two samples, `None` for a record of one
+    /// sample. Call it before asking for values (it looks at the window's
+    /// first two samples).
+    pub fn first_interval(&mut self) -> Result<Option<f64>, StreamError<E>> {
+        while self.window.len() < 2 && !self.exhausted {
+            self.pull()?;
+        }
+        Ok(match (self.window.front(), self.window.get(1)) {
+            (Some(a), Some(b)) if self.read == 2 || self.window.len() as u64 == self.read => {
+                Some(b.0 - a.0)
+            }
+            _ => None,
+        })
+    }
+
+    /// Whether the record reaches time `t` (within rounding of its last
+    /// sample); reads ahead as far as needed.
+    pub fn reaches(&mut self, t: f64) -> Result<bool, StreamError<E>> {
+        while !self.exhausted && self.last_t < t {
+            self.pull()?;
+        }
+        if self.last_t >= t {
+            return Ok(true);
+        }
+        let n = self.window.len();
+        let step = if n >= 2 {
+            self.last_t - self.window[n - 2].0
+        } else {
+            1.0
+        };
+        Ok(t - self.last_t <= RECORD_SLACK * step)
+    }
+
+    /// Reads one more sample into the window.
+    fn pull(&mut self) -> Result<(), StreamError<E>> {
+        match self.source.next() {
+            None => {
+                self.exhausted = true;
+                Ok(())
+            }
+            Some(Err(e)) => Err(StreamError::Source(e)),
+            Some(Ok((t, v))) => {
+                if !(t > self.last_t) || !t.is_finite() {
+                    return Err(StreamError::NotIncreasing {
+                        index: self.read,
+                        t,
+                        previous: self.last_t,
+                    });
+                }
+                if self.first.is_none() {
+                    self.first = Some(t);
+                }
+                self.last_t = t;
+                self.read += 1;
+                self.window.push_back((t, v));
+                Ok(())
+            }
+        }
+    }
+
+    /// The interpolated value at `t`; times must not decrease between calls
+    /// by more than the window keeps (a few samples).
+    pub fn value(&mut self, t: f64) -> Result<Vec6, StreamError<E>> {
+        let half = self.interp.points() / 2;
+        // Read until `half` samples lie beyond t (or the record ends).
+        loop {
+            let beyond = self.window.iter().rev().take_while(|s| s.0 > t).count();
+            if beyond >= half || self.exhausted {
+                break;
+            }
+            self.pull()?;
+        }
+        let (first, last) = match (self.window.front(), self.window.back()) {
+            (Some(f), Some(l)) => (f.0, l.0),
+            _ => return Err(StreamError::Empty),
+        };
+        let n = self.window.len();
+        // Index k of the interval [t_k, t_k+1] holding t (k = n-1 at the end).
+        let k = match self.window.iter().rposition(|s| s.0 <= t) {
+            Some(k) => k,
+            None => {
+                // Before the window: allowed only at the record's very start,
+                // within rounding of the first sample.
+                let slack = RECORD_SLACK * self.window.get(1).map_or(1.0, |s| s.0 - first);
+                if self.read == n as u64 && first - t <= slack {
+                    0
+                } else {
+                    return Err(StreamError::OutOfRange { t, first, last });
+                }
+            }
+        };
+        if k == n - 1 && t > last {
+            let step = if n >= 2 { last - self.window[n - 2].0 } else { 1.0 };
+            if !(self.exhausted && t - last <= RECORD_SLACK * step) {
+                return Err(StreamError::OutOfRange { t, first, last });
+            }
+        }
+        // Drop samples the stencil can no longer need, keeping `half` behind.
+        let keep_from = k.saturating_sub(half);
+        let k = k - keep_from;
+        self.window.drain(..keep_from);
+        let n = self.window.len();
+        let (tk, vk) = self.window[k];
+        if t == tk {
+            // At a sample: the sample itself, bit for bit.
+            return Ok(vk);
+        }
+        let p = self.interp.points().min(n);
+        // Stencil of p samples around [t_k, t_k+1], shifted inside the window.
+        let lo = (k + 1).saturating_sub(p / 2).min(n - p);
+        Ok(lagrange(&self.window, lo, p, t))
+    }
+}
+
+/// The polynomial through `window[lo..lo+p]` evaluated at `t`.
+#[inline]
+fn lagrange(window: &VecDeque<(f64, Vec6)>, lo: usize, p: usize, t: f64) -> Vec6 {
+    let mut acc = Vec6::zeros();
+    for i in lo..lo + p {
+        let ti = window[i].0;
+        let mut w = 1.0;
+        for j in lo..lo + p {
+            if j != i {
+                let tj = window[j].0;
+                w *= (t - tj) / (ti - tj);
+            }
+        }
+        acc += window[i].1 * w;
+    }
+    acc
+}
+
+impl<I, E> Signal for SampleStream<I, E>
+where
+    I: Iterator<Item = Result<(f64, Vec6), E>>,
+{
+    type Error = StreamError<E>;
+    fn at(&mut self, t: f64) -> Result<Vec6, Self::Error> {
+        self.value(t)
+    }
+    fn reaches(&mut self, t: f64) -> Result<bool, Self::Error> {
+        SampleStream::reaches(self, t)
+    }
+}

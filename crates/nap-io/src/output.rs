@@ -1,0 +1,126 @@
+//! Opening inputs and outputs the way every tool does: `-` is stdin or
+//! stdout, and an output file appears only when the run succeeded (it is
+//! written to a temporary file in the target directory and renamed into
+//! place by [`Output::commit`]; dropping an uncommitted output removes it).
+
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Size of the read and write buffers.
+const BUF: usize = 1 << 16;
+
+/// The display name of an input or output: its path, or `<stdin>` /
+/// `<stdout>` for `-`.
+pub fn display_name(path: &str, stdin: bool) -> String {
+    if path == "-" {
+        if stdin { "<stdin>" } else { "<stdout>" }.to_string()
+    } else {
+        path.to_string()
+    }
+}
+
+/// Opens `path` for reading (`-` is stdin). A directory is refused with a
+/// clear message rather than a read error later.
+pub fn open_input(path: &str) -> io::Result<Box<dyn BufRead>> {
+    if path == "-" {
+        return Ok(Box::new(BufReader::with_capacity(BUF, io::stdin())));
+    }
+    let p = Path::new(path);
+    if p.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "is a directory, not a file",
+        ));
+    }
+    Ok(Box::new(BufReader::with_capacity(BUF, File::open(p)?)))
+}
+
+/// Reads a whole input (`-` is stdin) into memory.
+pub fn read_input(path: &str) -> io::Result<Vec<u8>> {
+    let mut r = open_input(path)?;
+    let mut v = Vec::new();
+    r.read_to_end(&mut v)?;
+    Ok(v)
+}
+
+/// A tool's output: stdout, or a file that appears only on success.
+pub struct Output {
+    inner: Inner,
+}
+
+enum Inner {
+    Stdout(BufWriter<io::Stdout>),
+    File {
+        tmp: BufWriter<tempfile::NamedTempFile>,
+        target: PathBuf,
+    },
+}
+
+impl Output {
+    /// Stdout for `None` or `-`, else a temporary file beside `path`.
+    pub fn create(path: Option<&str>) -> io::Result<Output> {
+        match path {
+            None | Some("-") => Ok(Output {
+                inner: Inner::Stdout(BufWriter::with_capacity(BUF, io::stdout())),
+            }),
+            Some(p) => {
+                let target = PathBuf::from(p);
+                if target.is_dir() {
+                    return Err(io::Error::new(
+                        io::ErrorKind::InvalidInput,
+                        "is a directory, not a file",
+                    ));
+                }
+                let dir = match target.parent() {
+                    Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                let tmp = tempfile::Builder::new()
+                    .prefix(".nap-")
+                    .suffix(".tmp")
+                    .tempfile_in(&dir)?;
+                Ok(Output {
+                    inner: Inner::File {
+                        tmp: BufWriter::with_capacity(BUF, tmp),
+                        target,
+                    },
+                })
+            }
+        }
+    }
+
+    /// Flushes and, for a file, renames the temporary file into place.
+    pub fn commit(self) -> io::Result<()> {
+        match self.inner {
+            Inner::Stdout(mut w) => w.flush(),
+            Inner::File { tmp, target } => {
+                let tmp = tmp.into_inner().map_err(|e| e.into_error())?;
+                tmp.as_file().sync_all()?;
+                tmp.persist(&target).map_err(|e| e.error)?;
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match &mut self.inner {
+            Inner::Stdout(w) => w.write(buf),
+            Inner::File { tmp, .. } => tmp.write(buf),
+        }
+    }
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        match &mut self.inner {
+            Inner::Stdout(w) => w.write_all(buf),
+            Inner::File { tmp, .. } => tmp.write_all(buf),
+        }
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        match &mut self.inner {
+            Inner::Stdout(w) => w.flush(),
+            Inner::File { tmp, .. } => tmp.flush(),
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! NHTSA UDS-1992 files (stub).

@@ -143,9 +143,7 @@ impl Coefficients {
 
     /// Looks a coefficient up by its report name (`"BA5"`).
     pub fn by_name(&self, name: &str) -> Option<f64> {
-        let c = Channel::ALL
-            .iter()
-            .find(|c| name.starts_with(c.prefix()))?;
+        let c = Channel::ALL.iter().find(|c| name.starts_with(c.prefix()))?;
         let k: usize = name[2..].parse().ok()?;
         (k < PER_CHANNEL).then(|| self.get(*c, k))
     }
@@ -165,7 +163,11 @@ impl Coefficients {
         // linear channels, as Figure 2-2 and Table A3-2 do.
         let angular_products = model == Model::Exact;
         let ang = |s: Sensor, k: usize| {
-            let p = if angular_products { product[s.row()][k] } else { 0.0 };
+            let p = if angular_products {
+                product[s.row()][k]
+            } else {
+                0.0
+            };
             first[s.row()][k] + p
         };
         let lin = |s: Sensor, k: usize| first[s.row()][k] + product[s.row()][k];

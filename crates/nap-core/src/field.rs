@@ -9,23 +9,44 @@
 use crate::run::{Plant, Run};
 use crate::signal::Signal;
 use crate::system::FieldMatrices;
-use crate::{TimeGrid, Vec3, Vec6};
+use crate::{omega_products, TimeGrid, Vec3, Vec6};
+use nalgebra::SMatrix;
 
 pub use crate::run::{Method, TraceSample as FieldSample};
 
 /// The field model as a [`Plant`]: `w' = ` the corrected angular
 /// acceleration, sample = (corrected, measured).
 #[derive(Debug, Clone, Copy)]
-pub struct FieldModel(pub FieldMatrices);
+pub struct FieldModel {
+    fm: FieldMatrices,
+    // The angular rows of [C], [D], [E], held contiguously: the three RK4
+    // stages that need only them are the inner loop of a field run.
+    c3: SMatrix<f64, 3, 6>,
+    d3: SMatrix<f64, 3, 6>,
+    e3: Vec3,
+}
+
+impl FieldModel {
+    /// The plant of the field matrices `fm`.
+    pub fn new(fm: FieldMatrices) -> FieldModel {
+        FieldModel {
+            fm,
+            c3: fm.c.fixed_rows::<3>(0).into_owned(),
+            d3: fm.d.fixed_rows::<3>(0).into_owned(),
+            e3: fm.e.fixed_rows::<3>(0).into_owned(),
+        }
+    }
+}
 
 impl Plant for FieldModel {
     #[inline]
     fn rate(&self, m: &Vec6, w: &Vec3) -> Vec3 {
-        self.0.angular(m, w)
+        self.c3 * m - self.d3 * omega_products(w) - self.e3
     }
     #[inline]
-    fn sample(&self, m: &Vec6, w: &Vec3) -> (Vec6, Vec6) {
-        (self.0.correct(m, w), *m)
+    fn sample(&self, m: &Vec6, w: &Vec3) -> (Vec6, Vec6, Vec3) {
+        let corrected = self.fm.correct(m, w);
+        (corrected, *m, corrected.fixed_rows::<3>(0).into_owned())
     }
 }
 
@@ -41,5 +62,5 @@ pub fn field_run<S: Signal>(
     method: Method,
     omega0: Vec3,
 ) -> FieldRun<S> {
-    Run::new(FieldModel(fm), signal, grid, method, omega0)
+    Run::new(FieldModel::new(fm), signal, grid, method, omega0)
 }

@@ -59,7 +59,7 @@ impl TimeGrid {
             return Err(GridError::EndBeforeStart { start, end });
         }
         let n = ((end - start) / dt + END_SLACK).floor();
-        if !(n < 1e15) {
+        if n.is_nan() || n >= 1e15 {
             return Err(GridError::TooLong(n));
         }
         Ok(TimeGrid {

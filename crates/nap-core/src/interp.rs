@@ -162,7 +162,7 @@ where
             }
             Some(Err(e)) => Err(StreamError::Source(e)),
             Some(Ok((t, v))) => {
-                if !(t > self.last_t) || !t.is_finite() {
+                if !t.is_finite() || t <= self.last_t {
                     return Err(StreamError::NotIncreasing {
                         index: self.read,
                         t,
@@ -186,42 +186,56 @@ where
         let half = self.interp.points() / 2;
         // Read until `half` samples lie beyond t (or the record ends).
         loop {
-            let beyond = self.window.iter().rev().take_while(|s| s.0 > t).count();
-            if beyond >= half || self.exhausted {
+            let n = self.window.len();
+            if (n >= half && n > 0 && self.window[n - half].0 > t) || self.exhausted {
                 break;
             }
             self.pull()?;
         }
-        let (first, last) = match (self.window.front(), self.window.back()) {
-            (Some(f), Some(l)) => (f.0, l.0),
-            _ => return Err(StreamError::Empty),
-        };
         let n = self.window.len();
-        // Index k of the interval [t_k, t_k+1] holding t (k = n-1 at the end).
-        let k = match self.window.iter().rposition(|s| s.0 <= t) {
-            Some(k) => k,
-            None => {
+        if n == 0 {
+            return Err(StreamError::Empty);
+        }
+        let (first, last) = (self.window[0].0, self.window[n - 1].0);
+        // Number of samples at or before t; the interval is [k, k+1].
+        let mut below = n;
+        while below > 0 && self.window[below - 1].0 > t {
+            below -= 1;
+        }
+        let k = match below {
+            0 => {
                 // Before the window: allowed only at the record's very start,
                 // within rounding of the first sample.
-                let slack = RECORD_SLACK * self.window.get(1).map_or(1.0, |s| s.0 - first);
-                if self.read == n as u64 && first - t <= slack {
+                let step = if n >= 2 {
+                    self.window[1].0 - first
+                } else {
+                    1.0
+                };
+                if self.read == n as u64 && first - t <= RECORD_SLACK * step {
                     0
                 } else {
                     return Err(StreamError::OutOfRange { t, first, last });
                 }
             }
+            b => b - 1,
         };
         if k == n - 1 && t > last {
-            let step = if n >= 2 { last - self.window[n - 2].0 } else { 1.0 };
+            let step = if n >= 2 {
+                last - self.window[n - 2].0
+            } else {
+                1.0
+            };
             if !(self.exhausted && t - last <= RECORD_SLACK * step) {
                 return Err(StreamError::OutOfRange { t, first, last });
             }
         }
         // Drop samples the stencil can no longer need, keeping `half` behind.
         let keep_from = k.saturating_sub(half);
+        if keep_from > 0 {
+            self.window.drain(..keep_from);
+        }
         let k = k - keep_from;
-        self.window.drain(..keep_from);
-        let n = self.window.len();
+        let n = n - keep_from;
         let (tk, vk) = self.window[k];
         if t == tk {
             // At a sample: the sample itself, bit for bit.
@@ -234,20 +248,27 @@ where
     }
 }
 
-/// The polynomial through `window[lo..lo+p]` evaluated at `t`.
+/// The polynomial through `window[lo..lo+p]` evaluated at `t` (Lagrange
+/// form; one division per node).
 #[inline]
 fn lagrange(window: &VecDeque<(f64, Vec6)>, lo: usize, p: usize, t: f64) -> Vec6 {
+    const MAX: usize = 6;
+    let mut nodes = [0.0; MAX];
+    let mut dt = [0.0; MAX];
+    for i in 0..p {
+        nodes[i] = window[lo + i].0;
+        dt[i] = t - nodes[i];
+    }
     let mut acc = Vec6::zeros();
-    for i in lo..lo + p {
-        let ti = window[i].0;
-        let mut w = 1.0;
-        for j in lo..lo + p {
+    for i in 0..p {
+        let (mut num, mut den) = (1.0, 1.0);
+        for j in 0..p {
             if j != i {
-                let tj = window[j].0;
-                w *= (t - tj) / (ti - tj);
+                num *= dt[j];
+                den *= nodes[i] - nodes[j];
             }
         }
-        acc += window[i].1 * w;
+        acc += window[lo + i].1 * (num / den);
     }
     acc
 }

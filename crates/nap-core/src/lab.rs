@@ -22,8 +22,8 @@ impl Plant for LabModel {
         x.fixed_rows::<3>(0).into_owned()
     }
     #[inline]
-    fn sample(&self, x: &Vec6, w: &Vec3) -> (Vec6, Vec6) {
-        (*x, self.0.measure(x, w))
+    fn sample(&self, x: &Vec6, w: &Vec3) -> (Vec6, Vec6, Vec3) {
+        (*x, self.0.measure(x, w), self.rate(x, w))
     }
 }
 

@@ -56,8 +56,10 @@ impl Method {
 pub trait Plant {
     /// d(w)/dt.
     fn rate(&self, x: &Vec6, w: &Vec3) -> Vec3;
-    /// (true-or-corrected, measured) groups of the trace sample.
-    fn sample(&self, x: &Vec6, w: &Vec3) -> (Vec6, Vec6);
+    /// (true-or-corrected, measured) groups of the trace sample, and d(w)/dt
+    /// at that instant (which the sample usually contains: handing it back
+    /// saves the first RK4 stage of the next step).
+    fn sample(&self, x: &Vec6, w: &Vec3) -> (Vec6, Vec6, Vec3);
 }
 
 /// A run of a [`Plant`] over a [`TimeGrid`] fed by a [`Signal`]; an iterator
@@ -69,7 +71,7 @@ pub struct Run<S: Signal, P: Plant> {
     method: Method,
     w: Vec3,
     next_index: u64,
-    prev: Option<(f64, Vec6)>,
+    prev: Option<(f64, Vec3)>,
     done: bool,
 }
 
@@ -94,7 +96,7 @@ impl<S: Signal, P: Plant> Run<S, P> {
                 let t = self.grid.start;
                 (t, self.signal.at(t)?)
             }
-            Some((t0, x0)) => {
+            Some((t0, k1)) => {
                 if self.next_index > self.grid.steps {
                     return Ok(None);
                 }
@@ -106,13 +108,12 @@ impl<S: Signal, P: Plant> Run<S, P> {
                 let w = self.w;
                 match self.method {
                     Method::Euler => {
-                        self.w = w + self.plant.rate(&x0, &w) * h;
+                        self.w = w + k1 * h;
                         (t1, self.signal.at(t1)?)
                     }
                     Method::Rk4 => {
                         let xm = self.signal.at(t0 + 0.5 * h)?;
                         let x1 = self.signal.at(t1)?;
-                        let k1 = self.plant.rate(&x0, &w);
                         let k2 = self.plant.rate(&xm, &(w + k1 * (0.5 * h)));
                         let k3 = self.plant.rate(&xm, &(w + k2 * (0.5 * h)));
                         let k4 = self.plant.rate(&x1, &(w + k3 * h));
@@ -122,8 +123,8 @@ impl<S: Signal, P: Plant> Run<S, P> {
                 }
             }
         };
-        let (truth, measured) = self.plant.sample(&x, &self.w);
-        self.prev = Some((t, x));
+        let (truth, measured, rate) = self.plant.sample(&x, &self.w);
+        self.prev = Some((t, rate));
         self.next_index += 1;
         Ok(Some(TraceSample {
             time: t,

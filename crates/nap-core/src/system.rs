@@ -20,9 +20,7 @@ pub enum SystemError {
     Singular,
     /// [A+I] is invertible but so badly conditioned that the correction would
     /// be dominated by rounding and noise.
-    #[error(
-        "[A+I] is ill-conditioned: condition number {condition:.3e} exceeds {limit:.0e}"
-    )]
+    #[error("[A+I] is ill-conditioned: condition number {condition:.3e} exceeds {limit:.0e}")]
     IllConditioned {
         /// 1-norm condition number of [A+I].
         condition: f64,

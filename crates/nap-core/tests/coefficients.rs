@@ -334,9 +334,8 @@ fn report_model_is_the_printed_figure_2_2() {
         let t = rng.error_terms(100.0, 0.05, 0.3, [1.5; 3]);
         let printed = figure_2_2(&t);
         let ours = Coefficients::from_error_terms(&t, Model::Report);
-        for c in 0..6 {
-            for k in 0..13 {
-                let (a, b) = (ours.rows[c][k], printed[c][k]);
+        for (c, (o, p)) in ours.rows.iter().zip(&printed).enumerate() {
+            for (k, (&a, &b)) in o.iter().zip(p).enumerate() {
                 assert!(
                     (a - b).abs() <= 1e-13 * (1.0 + b.abs()),
                     "c{c} k{k}: {a} vs {b}"

@@ -13,7 +13,12 @@ use std::convert::Infallible;
 /// ERTERM009 (Appendix E, testdata/erterm/ERTERM009.DAT): the ENDEVCO mount
 /// with the coordinate planes through the seismic centres.
 fn erterm009() -> ErrorTerms {
-    let text = include_str!("../../../testdata/erterm/ERTERM009.DAT");
+    parse_erterm(include_str!("../../../testdata/erterm/ERTERM009.DAT"))
+}
+
+/// A minimal reader of the shipped matrices for these tests (nap-io has the
+/// real, strict one; nap-core cannot depend on it).
+fn parse_erterm(text: &str) -> ErrorTerms {
     let rows: Vec<Vec<f64>> = text
         .lines()
         .filter(|l| !l.starts_with('*') && !l.starts_with('#') && !l.trim().is_empty())
@@ -254,4 +259,74 @@ fn test6_euler_lands_where_napfldeul_did() {
     println!("euler residual {ang:e} rad/s^2, {lin:e} g");
     // The report: 29 to 35 g after correction for Tests 2, 4, 6.
     assert!((20.0..=40.0).contains(&lin), "euler residual {lin} g");
+}
+
+/// Figure 76 (Tests 20-24): ERTERM012..016, a 10,000 rad/s^2 0.1 s half-sine
+/// about y with a linear half-sine along x, dt = 0.001. The captions of
+/// Figures 66, 68, 70, 72, 74 give the peak of the uncorrected GDOTY and its
+/// time; we take the largest sample and refine it by the parabola through
+/// it and its neighbours (the captions' times lie between samples).
+#[test]
+fn figure_76_uncorrected_peaks() {
+    let cases = [
+        (
+            include_str!("../../../testdata/erterm/ERTERM012.DAT"),
+            14_688.0,
+            0.0715,
+        ),
+        (
+            include_str!("../../../testdata/erterm/ERTERM013.DAT"),
+            13_393.0,
+            0.0672,
+        ),
+        (
+            include_str!("../../../testdata/erterm/ERTERM014.DAT"),
+            12_282.0,
+            0.0625,
+        ),
+        (
+            include_str!("../../../testdata/erterm/ERTERM015.DAT"),
+            11_362.0,
+            0.0578,
+        ),
+        (
+            include_str!("../../../testdata/erterm/ERTERM016.DAT"),
+            10_613.0,
+            0.0535,
+        ),
+    ];
+    for (text, peak, time) in cases {
+        let t = parse_erterm(text);
+        let mut p = halfsines([0.0, 10_000.0, 0.0], 0.1);
+        p.linear_g[0] = Pulse::HalfSine {
+            peak: 50.0,
+            duration: 0.1,
+        };
+        let run = lab(&t, p, 0.1, 0.001);
+        let k = (0..run.len())
+            .max_by(|&a, &b| run[a].measured[1].total_cmp(&run[b].measured[1]))
+            .unwrap();
+        let (f0, f1, f2) = (
+            run[k - 1].measured[1],
+            run[k].measured[1],
+            run[k + 1].measured[1],
+        );
+        let shift = 0.5 * (f0 - f2) / (f0 - 2.0 * f1 + f2);
+        let t_peak = run[k].time + shift * 0.001;
+        let v_peak = f1 - 0.25 * (f0 - f2) * shift;
+        println!("peak {v_peak:.1} at {t_peak:.5} (report {peak} at {time})");
+        assert_relative_eq!(v_peak, peak, max_relative = 1e-3);
+        assert_relative_eq!(t_peak, time, max_relative = 1e-3);
+        // The linear input does not reach the angular estimate (Section 7.2:
+        // "had there been no linear input, the results ... unchanged").
+        let no_lin = lab(&t, halfsines([0.0, 10_000.0, 0.0], 0.1), 0.1, 0.001);
+        assert_eq!(no_lin[k].measured[1], run[k].measured[1]);
+        // Test 20's corrected peak: 10,000 +- 1 rad/s^2 (the report got 9,989).
+        let corrected = correct(&t, &run, 0.001, Method::Rk4, Interp::Cubic);
+        let cpeak = corrected
+            .iter()
+            .map(|s| s.truth[1])
+            .fold(f64::MIN, f64::max);
+        assert!((cpeak - 10_000.0).abs() <= 1.0, "corrected peak {cpeak}");
+    }
 }

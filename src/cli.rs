@@ -1,0 +1,204 @@
+//! What the tools share: error reporting and exit codes, the pulse flags,
+//! `--omega0`, and the value enums of the command lines.
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use nap_core::{Interp, Method, Model, Pulse, PulseSet, Vec3};
+use std::process::ExitCode;
+
+/// Runs a tool's body: prints `tool: <error chain>` on stderr and exits 1 on
+/// failure; a closed output pipe ends the tool quietly with exit 0 (as
+/// ripgrep and xsv do), so `napfld ... | head` is not an error.
+pub fn main_with(tool: &str, body: impl FnOnce() -> Result<()>) -> ExitCode {
+    match body() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{tool}: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// Whether an error chain holds a broken pipe.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+/// The six analytic input flags (DESIGN "PULSES"); each defaults to zero.
+#[derive(Debug, Clone, Args)]
+pub struct PulseArgs {
+    /// Angular acceleration about x (rad/s^2): halfsine:PEAK,DURATION |
+    /// sine:AMPLITUDE,FREQ_HZ[,PHASE_RAD] | const:VALUE
+    #[arg(long = "wdot-x", value_name = "SPEC")]
+    pub wdot_x: Option<String>,
+    /// Angular acceleration about y (rad/s^2), same SPEC forms
+    #[arg(long = "wdot-y", value_name = "SPEC")]
+    pub wdot_y: Option<String>,
+    /// Angular acceleration about z (rad/s^2), same SPEC forms
+    #[arg(long = "wdot-z", value_name = "SPEC")]
+    pub wdot_z: Option<String>,
+    /// Linear acceleration along x (g), same SPEC forms
+    #[arg(long = "acc-x", value_name = "SPEC")]
+    pub acc_x: Option<String>,
+    /// Linear acceleration along y (g), same SPEC forms
+    #[arg(long = "acc-y", value_name = "SPEC")]
+    pub acc_y: Option<String>,
+    /// Linear acceleration along z (g), same SPEC forms
+    #[arg(long = "acc-z", value_name = "SPEC")]
+    pub acc_z: Option<String>,
+}
+
+impl PulseArgs {
+    /// Whether any pulse flag was given.
+    pub fn any(&self) -> bool {
+        self.specs().iter().any(|(_, s)| s.is_some())
+    }
+
+    fn specs(&self) -> [(&'static str, &Option<String>); 6] {
+        [
+            ("--wdot-x", &self.wdot_x),
+            ("--wdot-y", &self.wdot_y),
+            ("--wdot-z", &self.wdot_z),
+            ("--acc-x", &self.acc_x),
+            ("--acc-y", &self.acc_y),
+            ("--acc-z", &self.acc_z),
+        ]
+    }
+
+    /// The pulse set, naming the flag of a spec that does not parse.
+    pub fn pulses(&self) -> Result<PulseSet> {
+        let mut out = PulseSet::ZERO;
+        for (i, (flag, spec)) in self.specs().into_iter().enumerate() {
+            let p = match spec {
+                None => Pulse::ZERO,
+                Some(s) => Pulse::parse(s).with_context(|| format!("{flag}"))?,
+            };
+            if i < 3 {
+                out.angular[i] = p;
+            } else {
+                out.linear_g[i - 3] = p;
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Parses `--omega0 WX,WY,WZ` (rad/s).
+pub fn parse_omega0(s: &str) -> Result<Vec3, String> {
+    let v: Vec<&str> = s.split(',').map(str::trim).collect();
+    if v.len() != 3 {
+        return Err(format!("expected WX,WY,WZ (three numbers), found '{s}'"));
+    }
+    let mut w = Vec3::zeros();
+    for (i, x) in v.iter().enumerate() {
+        w[i] = match x.parse::<f64>() {
+            Ok(f) if f.is_finite() => f,
+            _ => return Err(format!("'{x}' is not a finite number")),
+        };
+    }
+    Ok(w)
+}
+
+/// Parses a finite number for a flag such as `--dt`.
+pub fn parse_finite(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(f) if f.is_finite() => Ok(f),
+        _ => Err(format!("'{s}' is not a finite number")),
+    }
+}
+
+/// Parses a time step: a finite number > 0.
+pub fn parse_step(s: &str) -> Result<f64, String> {
+    let f = parse_finite(s)?;
+    if f > 0.0 {
+        Ok(f)
+    } else {
+        Err(format!("the time step must be > 0, found {s}"))
+    }
+}
+
+/// Trace layout on output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum FormatArg {
+    /// Header row of lowercase names, one row per sample.
+    #[default]
+    Csv,
+    /// The report's NAPLABG layout (Appendix C), four lines per sample.
+    Report,
+}
+
+impl From<FormatArg> for nap_io::trace::TraceFormat {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Csv => nap_io::trace::TraceFormat::Csv,
+            FormatArg::Report => nap_io::trace::TraceFormat::Report,
+        }
+    }
+}
+
+/// Interpolation of sampled input between samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum InterpArg {
+    /// Cubic through the four neighbouring samples (fourth order).
+    #[default]
+    Cubic,
+    /// Quintic through the six neighbouring samples (sixth order).
+    Quintic,
+    /// Straight line between neighbours (the report's EXTRAP).
+    Linear,
+}
+
+impl From<InterpArg> for Interp {
+    fn from(i: InterpArg) -> Self {
+        match i {
+            InterpArg::Cubic => Interp::Cubic,
+            InterpArg::Quintic => Interp::Quintic,
+            InterpArg::Linear => Interp::Linear,
+        }
+    }
+}
+
+/// Integration of the angular velocity in the field model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum MethodArg {
+    /// Classical RK4, inputs evaluated at each stage's own time.
+    #[default]
+    Rk4,
+    /// NAPFLDEUL: w(n+1) = w(n) + dt * wdot(n).
+    Euler,
+}
+
+impl From<MethodArg> for Method {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::Rk4 => Method::Rk4,
+            MethodArg::Euler => Method::Euler,
+        }
+    }
+}
+
+/// Which coefficient model to build from error terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum ModelArg {
+    /// Rigid-body kinematics with the sensor model, nothing neglected.
+    #[default]
+    Exact,
+    /// Appendix B Figure 2-2 repaired: angular channels to first order.
+    FirstOrder,
+    /// Figure 2-2 exactly as printed, slips included (reproduces CREATMAT).
+    Report,
+}
+
+impl From<ModelArg> for Model {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Exact => Model::Exact,
+            ModelArg::FirstOrder => Model::FirstOrder,
+            ModelArg::Report => Model::Report,
+        }
+    }
+}

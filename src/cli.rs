@@ -202,3 +202,16 @@ impl From<ModelArg> for Model {
         }
     }
 }
+
+/// A sampled record's error as the user should see it: a reader's error
+/// already names its file and line; the stream's own (a time outside the
+/// record, say) gets the file's name.
+pub fn stream_error<E>(name: &str, e: nap_core::StreamError<E>) -> anyhow::Error
+where
+    E: std::error::Error + Send + Sync + 'static,
+{
+    match e {
+        nap_core::StreamError::Source(inner) => anyhow::Error::new(inner),
+        other => anyhow::anyhow!("{name}: {other}"),
+    }
+}

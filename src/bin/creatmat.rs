@@ -1,1 +1,62 @@
-fn main(){}
+//! creatmat: error-term matrix -> system matrices (the report's CREATMAT,
+//! Appendix G).
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use nap::cli::{main_with, ModelArg};
+use nap_core::{Coefficients, SystemMatrices};
+use nap_io::output::Output;
+use std::process::ExitCode;
+
+/// Error-term matrix -> the system matrices [A+I], [B], [BI] and their field
+/// forms [C] = [A+I]^-1, [D] = [C][B], [E] = [C][BI] (Appendix G, Figure 4).
+///
+/// Reads an Appendix E error-term file (biases in in/s^2, sensitivities
+/// dimensionless, location errors and arms in inches) and writes a
+/// coefficient file for napfld. A singular or ill-conditioned [A+I] is an
+/// error that gives the condition number.
+#[derive(Parser, Debug)]
+#[command(
+    version,
+    after_help = "Example:\n  creatmat testdata/erterm/ERTERM009.DAT -o erterm009.coef\n  \
+                  creatmat - < testdata/erterm/ERTERM012.DAT | napfld --coef - --wdot-y halfsine:10000,0.1"
+)]
+struct Args {
+    /// Error-term file (Appendix E layout); `-` reads stdin.
+    errfile: String,
+    /// Output coefficient file (default stdout; `-` is stdout).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<String>,
+    /// Coefficient model: `exact` (rigid-body kinematics, nothing
+    /// neglected), `first-order` (Figure 2-2 repaired), `report` (Figure 2-2
+    /// as printed, to reproduce CREATMAT's numbers).
+    #[arg(long, value_enum, default_value_t = ModelArg::Exact)]
+    model: ModelArg,
+}
+
+fn run(args: Args) -> Result<()> {
+    let terms = nap_io::erterm::read_error_terms_path(&args.errfile)?;
+    let coef = Coefficients::from_error_terms(&terms, args.model.into());
+    let sys = SystemMatrices::from_coefficients(&coef);
+    let field = sys
+        .field()
+        .with_context(|| format!("{}: cannot build the field matrices", args.errfile))?;
+    let model = match args.model {
+        ModelArg::Exact => "exact",
+        ModelArg::FirstOrder => "first-order",
+        ModelArg::Report => "report",
+    };
+    let header = [format!(
+        "nap creatmat {} from {} (model {model})",
+        env!("CARGO_PKG_VERSION"),
+        args.errfile
+    )];
+    let mut out = Output::create(args.output.as_deref()).context("cannot create the output")?;
+    nap_io::coef::write_coefficients(&mut out, &header, &sys, &field)?;
+    out.commit().context("cannot write the output")?;
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    main_with("creatmat", || run(Args::parse()))
+}

@@ -1,1 +1,167 @@
-fn main(){}
+//! napfld: the field correction (the report's NAPFLDEUL and NAPFLDRK,
+//! Appendix D).
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use nap::cli::{
+    main_with, parse_finite, parse_omega0, parse_step, stream_error, FormatArg, InterpArg,
+    MethodArg, PulseArgs,
+};
+use nap::residual::Residuals;
+use nap_core::{field_run, FieldMatrices, SampleStream, TimeGrid, TraceSample, Vec3};
+use nap_io::output::{display_name, open_input, Output};
+use nap_io::trace::{ReportHeader, TraceReader, TraceWriter};
+use std::process::ExitCode;
+
+/// Measured traces -> corrected angular and linear accelerations (the field
+/// model, Section 4, Figures 4 and 5).
+///
+/// The input is a trace file in either layout (its measured q*/g* columns
+/// are corrected: naplab's output), a 7-column experimental file
+/// `t ax ay az wdotx wdoty wdotz` (linear in/s^2, angular rad/s^2), or
+/// analytic pulses taken as the measured signals. The angular velocity is
+/// integrated by RK4 (inputs interpolated at each stage's time) or by
+/// NAPFLDEUL's Euler rule. Output: a trace whose w* are the estimated angular
+/// velocity, r*/wdot* the corrected values (linear in g) and q*/g* the
+/// measured ones. With --reference (a naplab output of the true motion) a
+/// table of the largest |corrected - true| per channel goes to stderr.
+#[derive(Parser, Debug)]
+#[command(
+    version,
+    after_help = "Example (Test 6 of the report, ERTERM009):\n  \
+        naplab --errors testdata/erterm/ERTERM009.DAT --wdot-x halfsine:20000,0.1 \
+        --wdot-y halfsine:20000,0.1 --wdot-z halfsine:20000,0.1 -o lab.csv\n  \
+        creatmat testdata/erterm/ERTERM009.DAT | napfld --coef - --input lab.csv --reference lab.csv -o fld.csv"
+)]
+struct Args {
+    /// Coefficient file (creatmat or napcal output); `-` reads stdin.
+    #[arg(long, value_name = "COEFFILE")]
+    coef: String,
+    /// Measured record: a trace file (csv or report layout) or a 7-column
+    /// experimental file; `-` reads stdin.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["wdot_x", "wdot_y", "wdot_z", "acc_x", "acc_y", "acc_z"])]
+    input: Option<String>,
+    #[command(flatten)]
+    pulses: PulseArgs,
+    /// Integration of the angular velocity.
+    #[arg(long, value_enum, default_value_t = MethodArg::Rk4)]
+    method: MethodArg,
+    /// Output time step (s) [default: the input's sample interval; 0.001 for pulses].
+    #[arg(long, value_parser = parse_step)]
+    dt: Option<f64>,
+    /// First output time (s) [default: the first sample; 0 for pulses].
+    #[arg(long, value_parser = parse_finite)]
+    start: Option<f64>,
+    /// Last output time (s), inclusive [default: the last sample; 0.1 for pulses].
+    #[arg(long, value_parser = parse_finite)]
+    end: Option<f64>,
+    /// Initial angular velocity WX,WY,WZ (rad/s).
+    #[arg(long, value_parser = parse_omega0, value_name = "WX,WY,WZ", allow_hyphen_values = true)]
+    omega0: Option<Vec3>,
+    /// Interpolation of the measured record between samples.
+    #[arg(long, value_enum, default_value_t = InterpArg::Cubic)]
+    interp: InterpArg,
+    /// A trace of the true motion (naplab's output) to measure the residual
+    /// against; the table goes to stderr.
+    #[arg(long, value_name = "FILE")]
+    reference: Option<String>,
+    /// Output layout.
+    #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
+    format: FormatArg,
+    /// Output trace file (default stdout).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<String>,
+}
+
+/// Pulse defaults: the report's usual run (its error files' header).
+const PULSE_DT: f64 = 0.001;
+const PULSE_END: f64 = 0.1;
+
+fn read_field(path: &str) -> Result<FieldMatrices> {
+    let name = display_name(path, true);
+    let r = open_input(path).with_context(|| format!("cannot open {name}"))?;
+    let sys = nap_io::coef::read_coefficients(r, &name)?;
+    sys.field()
+        .with_context(|| format!("{name}: the coefficients cannot correct anything"))
+}
+
+/// Writes the corrected run, checking it against the reference if asked.
+fn write_run(
+    samples: impl Iterator<Item = Result<TraceSample>>,
+    header: &ReportHeader,
+    args: &Args,
+) -> Result<()> {
+    let mut reference = match &args.reference {
+        None => None,
+        Some(p) => {
+            let name = display_name(p, true);
+            let r = open_input(p).with_context(|| format!("cannot open {name}"))?;
+            Some(Residuals::new(TraceReader::new(r, &name)?, name))
+        }
+    };
+    let out = Output::create(args.output.as_deref()).context("cannot create the output")?;
+    let mut w = TraceWriter::new(out, args.format.into(), header)?;
+    for s in samples {
+        let s = s?;
+        if let Some(r) = reference.as_mut() {
+            r.compare(&s)?;
+        }
+        w.write(&s)?;
+    }
+    w.finish()?.commit().context("cannot write the output")?;
+    if let Some(r) = reference {
+        eprint!("{}", r.finish()?);
+    }
+    Ok(())
+}
+
+fn run(args: Args) -> Result<()> {
+    let fm = read_field(&args.coef)?;
+    let method = args.method.into();
+    let omega0 = args.omega0.unwrap_or_else(Vec3::zeros);
+    let Some(path) = &args.input else {
+        let (start, dt) = (args.start.unwrap_or(0.0), args.dt.unwrap_or(PULSE_DT));
+        let grid = TimeGrid::new(start, args.end.unwrap_or(PULSE_END), dt)?;
+        let header = ReportHeader::new(start, dt, grid.t(grid.steps), nap_core::Arms::equal(0.0));
+        let run = field_run(fm, args.pulses.pulses()?, grid, method, omega0);
+        return write_run(run.map(|s| s.map_err(anyhow::Error::from)), &header, &args);
+    };
+    let name = display_name(path, true);
+    let r = open_input(path).with_context(|| format!("cannot open {name}"))?;
+    let (_kind, mut samples) = nap_io::experimental::measured_samples(r, &name, 1.0)?;
+    let mut end = args.end;
+    if end.is_none() && args.format == FormatArg::Report {
+        // The report layout states FTIME before the first sample; to know it
+        // the record is read whole (csv output streams).
+        let all = samples.collect::<Result<Vec<_>, _>>()?;
+        end = all.last().map(|s| s.0);
+        samples = Box::new(all.into_iter().map(Ok));
+    }
+    let mut stream = SampleStream::new(samples, args.interp.into());
+    let first = stream.first_time().map_err(|e| stream_error(&name, e))?;
+    let dt = match args.dt {
+        Some(dt) => dt,
+        None => stream
+            .first_interval()
+            .map_err(|e| stream_error(&name, e))?
+            .with_context(|| format!("{name}: one sample only; give --dt"))?,
+    };
+    let start = args.start.unwrap_or(first);
+    let grid = match end {
+        Some(end) => TimeGrid::new(start, end, dt)?,
+        None => TimeGrid::open(start, dt)?,
+    };
+    // Only the report layout prints FTIME, and it has `end` by now.
+    let ftime = if grid.open { start } else { grid.t(grid.steps) };
+    let header = ReportHeader::new(start, dt, ftime, nap_core::Arms::equal(0.0));
+    let run = field_run(fm, stream, grid, method, omega0);
+    write_run(
+        run.map(|s| s.map_err(|e| stream_error(&name, e))),
+        &header,
+        &args,
+    )
+}
+
+fn main() -> ExitCode {
+    main_with("napfld", || run(Args::parse()))
+}

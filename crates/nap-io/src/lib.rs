@@ -9,5 +9,24 @@
 //! reads back to the identical f64.
 #![deny(missing_docs)]
 
+pub mod coef;
+pub mod error;
+pub mod erterm;
+pub mod experimental;
+pub mod numbers;
 pub mod output;
+pub mod trace;
 pub mod uds;
+
+pub use coef::{read_coefficients, write_coefficients};
+pub use error::{FormatError, ParseError};
+pub use erterm::{read_error_terms, read_error_terms_path, write_error_terms};
+pub use experimental::{
+    detect_input, measured_samples, true_samples, write_experimental, ExperimentalReader,
+    ExperimentalWriter, InputKind, Samples,
+};
+pub use numbers::{fmt_f64, write_f64};
+pub use trace::{
+    file_values, sample_from_file_values, RawTraceReader, ReportHeader, TraceFormat, TraceReader,
+    TraceWriter, TRACE_NAMES,
+};

@@ -1,0 +1,364 @@
+//! The error-term file of Appendix E (DESIGN.md "Error-term file").
+//!
+//! ```text
+//! * ERTERM003.DAT                      <- comments: `*` or `#`, blank lines
+//! 0,0.001,0.1,1.5                      <- STIME, DTIME, FTIME, R
+//! 0,0,0,0,-.025,-.025,0                <- E010 E011 E012 E013 S011 S012 S013
+//! ...                                  <- eight more rows: 02 03 12 13 21 23 31 32
+//! ```
+//!
+//! The header may also carry three moment arms, `STIME, DTIME, FTIME, R1, R2,
+//! R3`, for a package whose arms differ (the report's files all have one R).
+//! Comments may stand anywhere, also after the data: the report printed its
+//! comment blocks after the numbers (see testdata/erterm/PROVENANCE.md).
+//!
+//! STIME, DTIME and FTIME are only the defaults of naplab's `--start`, `--dt`
+//! and `--end`, so any finite values are accepted, except that DTIME must be
+//! positive: a default step of zero or less could never make a run.
+
+use crate::error::{FormatError, ParseError};
+use crate::numbers::{parse_numbers_into, parse_row, write_row, LineReader};
+use crate::output::{display_name, open_input};
+use nap_core::{Arms, ErrorTerms, Sensor};
+use std::io::{self, BufRead, Write};
+
+/// Number of error rows (one per sensor).
+const ROWS: usize = 9;
+
+/// Reads an error-term file.
+///
+/// ```
+/// let text = "* perfect\n0, 0.001, 0.1, 1.5\n".to_string() + &"0,0,0,0,0,0,0\n".repeat(9);
+/// let e = nap_io::read_error_terms(text.as_bytes(), "ERTERM000.DAT").unwrap();
+/// assert_eq!(e.arms.0, [1.5; 3]);
+/// ```
+pub fn read_error_terms(r: impl BufRead, name: &str) -> Result<ErrorTerms, FormatError> {
+    let mut lines = LineReader::new(r, name);
+
+    if !lines.next_data_line()? {
+        return Err(lines.error(ParseError::UnexpectedEof {
+            expected: "the header line STIME, DTIME, FTIME, R".into(),
+        }));
+    }
+    let mut h = [0.0; 6];
+    let n = parse_numbers_into(lines.text(), &mut h).map_err(|k| lines.error(k))?;
+    let arms = match n {
+        4 => Arms::equal(h[3]),
+        6 => Arms([h[3], h[4], h[5]]),
+        found => return Err(lines.error(ParseError::HeaderCount { found })),
+    };
+    let arm_names: [&'static str; 3] = if n == 4 { ["R"; 3] } else { ["R1", "R2", "R3"] };
+    for (what, &value) in arm_names.iter().zip(&arms.0) {
+        if value <= 0.0 {
+            return Err(lines.error(ParseError::NotPositive { what, value }));
+        }
+    }
+    if h[1] <= 0.0 {
+        return Err(lines.error(ParseError::NotPositive {
+            what: "DTIME",
+            value: h[1],
+        }));
+    }
+
+    let mut rows = [[0.0; 7]; ROWS];
+    for (found, (row, sensor)) in rows.iter_mut().zip(Sensor::ALL).enumerate() {
+        if !lines.next_data_line()? {
+            return Err(lines.error(ParseError::MissingRows {
+                expected: ROWS,
+                found,
+            }));
+        }
+        parse_row(lines.text(), row, || row_names(sensor)).map_err(|k| lines.error(k))?;
+    }
+
+    if lines.next_data_line()? {
+        return Err(lines.error(ParseError::Unexpected {
+            expected: "only comments after the nine error rows".into(),
+            found: "a tenth row".into(),
+        }));
+    }
+    Ok(ErrorTerms {
+        stime: h[0],
+        dtime: h[1],
+        ftime: h[2],
+        arms,
+        rows,
+    })
+}
+
+/// The names of a sensor's seven values, e.g. `E120 E121 E122 E123 S121
+/// S122 S123`, for messages.
+pub(crate) fn row_names(s: Sensor) -> String {
+    let l = s.label();
+    format!("E{l}0 E{l}1 E{l}2 E{l}3 S{l}1 S{l}2 S{l}3")
+}
+
+/// [`read_error_terms`] of a file, `-` being stdin.
+pub fn read_error_terms_path(path: &str) -> Result<ErrorTerms, FormatError> {
+    let name = display_name(path, true);
+    let r = open_input(path).map_err(|e| FormatError::io(&name, e))?;
+    read_error_terms(r, &name)
+}
+
+/// Writes an error-term file: each comment as a `* ` line, the header (the
+/// 4-value form when the arms are equal, else the 6-value form), then the nine
+/// rows; numbers in shortest round-trip form separated by `, `.
+pub fn write_error_terms<S: AsRef<str>>(
+    mut w: impl Write,
+    e: &ErrorTerms,
+    comments: &[S],
+) -> io::Result<()> {
+    for c in comments {
+        // A comment with line breaks stays a comment on every line.
+        for line in c.as_ref().lines() {
+            writeln!(w, "* {line}")?;
+        }
+    }
+    let a = e.arms.0;
+    if e.arms.is_equal() {
+        write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0]], ", ")?;
+    } else {
+        write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0], a[1], a[2]], ", ")?;
+    }
+    for row in &e.rows {
+        write_row(&mut w, row, ", ")?;
+    }
+    w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const ERTERM003: &str = "\
+# ERTERM003.DAT
+* MATRIX WITH UNCERTAINTY IN SEISMIC CENTER LOCATIONS
+
+0,0.001,0.1,1.5
+0,0,0,0,-.025,-.025,0
+0,0,0,0,-.025,-.025,0
+0,0,0,0,-.025,0,-.025
+0,0,0,0,.025,-.025,0
+0,0,0,0,.025,0,-.025
+0,0,0,0,-.025,.025,0
+0,0,0,0,-.025,0,-.025
+0,0,0,0,-.025,-.025,0
+0,0,0,0,-.025,-.025,0
+";
+
+    fn err(text: &str) -> String {
+        read_error_terms(text.as_bytes(), "e.dat")
+            .unwrap_err()
+            .to_string()
+    }
+
+    /// ERTERM003 with line `n` (1-based) replaced by `with`.
+    fn edit(n: usize, with: &str) -> String {
+        let mut l: Vec<&str> = ERTERM003.lines().collect();
+        l[n - 1] = with;
+        l.join("\n") + "\n"
+    }
+
+    #[test]
+    fn reads_the_report_file() {
+        let e = read_error_terms(ERTERM003.as_bytes(), "e.dat").unwrap();
+        assert_eq!((e.stime, e.dtime, e.ftime), (0.0, 0.001, 0.1));
+        assert_eq!(e.arms, Arms::equal(1.5));
+        assert_eq!(e.rows[3], [0.0, 0.0, 0.0, 0.0, 0.025, -0.025, 0.0]);
+        assert_eq!(e.s(1, 2, 1), 0.025);
+        assert_eq!(e.s(3, 2, 2), -0.025);
+    }
+
+    #[test]
+    fn reads_the_testdata_files() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../testdata/erterm");
+        let mut n = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let p = entry.unwrap().path();
+            if p.extension().is_some_and(|x| x == "DAT") {
+                read_error_terms_path(p.to_str().unwrap()).unwrap();
+                n += 1;
+            }
+        }
+        assert_eq!(n, 19);
+    }
+
+    #[test]
+    fn six_value_header_gives_three_arms() {
+        let t = edit(4, "0 1e-3 0.1 1.5 2 2.5");
+        let e = read_error_terms(t.as_bytes(), "e").unwrap();
+        assert_eq!(e.arms, Arms([1.5, 2.0, 2.5]));
+    }
+
+    #[test]
+    fn comments_after_the_data_are_fine() {
+        let t = ERTERM003.to_string() + "* trailing remark\n\n# another\n";
+        assert!(read_error_terms(t.as_bytes(), "e").is_ok());
+    }
+
+    #[test]
+    fn short_and_long_rows() {
+        assert_eq!(
+            err(&edit(8, "0,0,0,0,.025,-.025")),
+            "e.dat:8: expected 7 numbers (E120 E121 E122 E123 S121 S122 S123), found 6"
+        );
+        assert!(err(&edit(13, "0,0,0,0,-.025,-.025,0,1")).starts_with("e.dat:13: expected 7"));
+    }
+
+    #[test]
+    fn tenth_row() {
+        let t = ERTERM003.to_string() + "* c\n0,0,0,0,0,0,0\n";
+        assert_eq!(
+            err(&t),
+            "e.dat:15: expected only comments after the nine error rows, found a tenth row"
+        );
+    }
+
+    #[test]
+    fn too_few_rows_reported_where_input_ends() {
+        let t: String = ERTERM003
+            .lines()
+            .take(9)
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_eq!(err(&t), "e.dat:9: expected 9 error rows, found 5");
+    }
+
+    #[test]
+    fn empty_file_and_comments_only() {
+        assert_eq!(
+            err(""),
+            "e.dat:1: expected the header line STIME, DTIME, FTIME, R, found end of file"
+        );
+        assert!(err("* a\n* b\n\n").starts_with("e.dat:3: expected the header line"));
+    }
+
+    #[test]
+    fn words_nan_and_inf() {
+        assert_eq!(
+            err(&edit(6, "0,0,0,zero,-.025,-.025,0")),
+            "e.dat:6: field 4: expected a number, found \"zero\""
+        );
+        assert!(err(&edit(7, "0,0,NaN,0,0,0,0")).starts_with("e.dat:7: field 3: expected a finite"));
+        assert!(err(&edit(4, "0,0.001,inf,1.5")).starts_with("e.dat:4: field 3: expected a finite"));
+        assert!(err(&edit(5, "0,0,1e999,0,0,0,0"))
+            .starts_with("e.dat:5: field 3: expected a number within"));
+    }
+
+    #[test]
+    fn header_problems() {
+        assert_eq!(
+            err(&edit(4, "0,0.001,0.1")),
+            "e.dat:4: expected 4 numbers (STIME, DTIME, FTIME, R) or 6 (STIME, DTIME, FTIME, \
+             R1, R2, R3), found 3"
+        );
+        assert_eq!(
+            err(&edit(4, "0,0.001,0.1,0")),
+            "e.dat:4: expected R > 0, found 0"
+        );
+        assert_eq!(
+            err(&edit(4, "0,0.001,0.1,-1.5")),
+            "e.dat:4: expected R > 0, found -1.5"
+        );
+        assert_eq!(
+            err(&edit(4, "0,0.001,0.1,1,-2,1")),
+            "e.dat:4: expected R2 > 0, found -2"
+        );
+        assert_eq!(
+            err(&edit(4, "0,0,0.1,1.5")),
+            "e.dat:4: expected DTIME > 0, found 0"
+        );
+        // STIME and FTIME are defaults only: any finite values pass.
+        assert!(read_error_terms(edit(4, "5,0.01,-3,1.5").as_bytes(), "e").is_ok());
+    }
+
+    #[test]
+    fn binary_garbage_is_an_error_with_a_line() {
+        let e = read_error_terms(&b"0,1,2,3\n\x00\xff\xfe\n"[..], "bin").unwrap_err();
+        assert!(e.to_string().starts_with("bin:2: "), "{e}");
+    }
+
+    #[test]
+    fn missing_file_is_an_io_error_naming_it() {
+        let e = read_error_terms_path("/nonexistent/ERTERM.DAT").unwrap_err();
+        assert!(matches!(e, FormatError::Io { .. }));
+        assert!(
+            e.to_string().starts_with("/nonexistent/ERTERM.DAT: "),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn writes_the_report_form() {
+        let e = read_error_terms(ERTERM003.as_bytes(), "e").unwrap();
+        let mut out = Vec::new();
+        write_error_terms(&mut out, &e, &["ERTERM003", "two\nlines"]).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(
+            lines[..4],
+            ["* ERTERM003", "* two", "* lines", "0.0, 0.001, 0.1, 1.5"]
+        );
+        assert_eq!(lines[5], "0.0, 0.0, 0.0, 0.0, -0.025, -0.025, 0.0");
+        assert_eq!(lines.len(), 13);
+    }
+
+    fn finite() -> impl Strategy<Value = f64> {
+        any::<u64>()
+            .prop_map(f64::from_bits)
+            .prop_filter("finite", |v| v.is_finite())
+    }
+
+    fn error_terms() -> impl Strategy<Value = ErrorTerms> {
+        (
+            finite(),
+            1e-300..1e300f64,
+            finite(),
+            prop::array::uniform3(1e-300..1e300f64),
+            any::<bool>(),
+            prop::array::uniform9(prop::array::uniform7(finite())),
+        )
+            .prop_map(|(stime, dtime, ftime, arms, equal, rows)| ErrorTerms {
+                stime,
+                dtime,
+                ftime,
+                arms: if equal {
+                    Arms::equal(arms[0])
+                } else {
+                    Arms(arms)
+                },
+                rows,
+            })
+    }
+
+    proptest! {
+        #[test]
+        fn written_file_reads_back_identical(e in error_terms()) {
+            let mut out = Vec::new();
+            write_error_terms(&mut out, &e, &["c"]).unwrap();
+            let back = read_error_terms(&out[..], "rt").unwrap();
+            // Bitwise: -0.0 must stay -0.0.
+            prop_assert_eq!(format!("{back:?}"), format!("{e:?}"));
+            prop_assert_eq!(back, e);
+        }
+
+        #[test]
+        fn random_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+            std::hint::black_box(read_error_terms(&bytes[..], "fuzz")).ok();
+        }
+
+        #[test]
+        fn near_valid_files_never_panic(
+            line in 0usize..14,
+            junk in prop_oneof![Just(""), Just(","), Just("1,,2"), Just("x"), Just("1e999"),
+                                Just("0 0 0"), Just("1 2 3 4 5 6 7 8"), Just("\u{0}"), Just("-0")],
+        ) {
+            let t = edit(line.max(1), junk);
+            match read_error_terms(t.as_bytes(), "n") {
+                Ok(_) => {}
+                Err(e) => prop_assert!(e.to_string().starts_with("n:"), "{}", e),
+            }
+        }
+    }
+}

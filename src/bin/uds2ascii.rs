@@ -1,0 +1,87 @@
+//! `uds2ascii`: an NHTSA UDS-1992 signal file to ASCII, the report's
+//! UDS2ASCII (Appendix I). The reading is `nap_io::uds`; this is glue.
+
+use std::io;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Parser;
+use nap_io::output::{display_name, read_input, Output};
+use nap_io::uds;
+
+/// Write the Y values of an NHTSA UDS-1992 file (VAX, IEEE or SUN number
+/// form) one per line, or as a time,value CSV.
+#[derive(Parser)]
+#[command(
+    name = "uds2ascii",
+    version,
+    long_about = "Write the Y values of an NHTSA UDS-1992 file (the report's UDS2ASCII, \
+Appendix I) one per line, or with --time as a `time,value` CSV. Reads all three number \
+forms (VAX, IEEE, SUN); only the first channel, as NHTSA's own tools do.\n\n\
+Units are the file's: values in its YUNITS (e.g. G'S, RADIANS/SEC**2), time in its \
+XUNITS (SECONDS), point k at (NFP + k) * DEL, so pre-trigger points (NFP < 0) have \
+negative times. Values are the file's single-precision numbers, written in the \
+shortest form that reads back to the same double. SCLFAC is shown, not applied.\n\n\
+NUMFORM, NFP, NLP, DEL, PREF, FCUT, FCOR, FSTP (Hz) and the units are printed on \
+stderr.",
+    after_help = "Example (from the repository root):\n  \
+uds2ascii testdata/uds/nap_IEEE.uds --time | head\n  \
+uds2ascii testdata/uds/nap_IEEE.uds --info"
+)]
+struct Args {
+    /// UDS-1992 file to read (`-` is stdin).
+    file: String,
+    /// Output file (default and `-`: stdout); written only if the run succeeds.
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<String>,
+    /// Write every header and curve field as `NAME: value`, instead of the values.
+    #[arg(long, conflicts_with = "time")]
+    info: bool,
+    /// Write a CSV with a header row `time,value` (`x,value` for an X-Y channel).
+    #[arg(long)]
+    time: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        // A reader that stops early (`| head`) is not a failure.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("uds2ascii: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: &Args) -> anyhow::Result<()> {
+    let name = display_name(&args.file, true);
+    let bytes = read_input(&args.file).with_context(|| format!("reading {name}"))?;
+    let file = uds::read_uds(&bytes, &name)?;
+    eprint!("{}", file.summary());
+    // Computed before the output exists, so a bad DEL leaves no file.
+    let x = if args.time {
+        Some(file.abscissa(&name)?)
+    } else {
+        None
+    };
+    let out_name = display_name(args.output.as_deref().unwrap_or("-"), false);
+    let mut out =
+        Output::create(args.output.as_deref()).with_context(|| format!("creating {out_name}"))?;
+    match (&x, args.info) {
+        (_, true) => uds::write_info(&mut out, &file),
+        (Some(x), false) => uds::write_columns(&mut out, x, &file.y),
+        (None, false) => uds::write_values(&mut out, &file.y),
+    }
+    .and_then(|()| out.commit())
+    .with_context(|| format!("writing {out_name}"))
+}
+
+/// Whether the error came from writing to a closed pipe.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<io::Error>()
+            .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
+    })
+}

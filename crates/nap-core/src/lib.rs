@@ -10,6 +10,7 @@
 //! There is no I/O here; the file formats live in `nap-io`.
 #![deny(missing_docs)]
 
+pub mod calib;
 pub mod coefficients;
 pub mod constants;
 pub mod error_terms;
@@ -17,6 +18,7 @@ pub mod field;
 pub mod grid;
 pub mod interp;
 pub mod lab;
+pub mod nine;
 pub mod run;
 pub mod signal;
 pub mod system;

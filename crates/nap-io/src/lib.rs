@@ -9,6 +9,7 @@
 //! reads back to the identical f64.
 #![deny(missing_docs)]
 
+pub mod channels;
 pub mod coef;
 pub mod error;
 pub mod erterm;

@@ -4,4 +4,5 @@
 #![deny(missing_docs)]
 
 pub mod cli;
+pub mod pipeline;
 pub mod residual;

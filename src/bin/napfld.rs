@@ -7,10 +7,12 @@ use nap::cli::{
     main_with, parse_finite, parse_omega0, parse_step, stream_error, FormatArg, InterpArg,
     MethodArg, PulseArgs,
 };
+use nap::pipeline::{ReadAhead, WriteBehind};
 use nap::residual::Residuals;
-use nap_core::{field_run, FieldMatrices, SampleStream, TimeGrid, TraceSample, Vec3};
+use nap_core::{field_run, FieldMatrices, SampleStream, TimeGrid, TraceSample, Vec3, Vec6};
 use nap_io::output::{display_name, open_input, Output};
 use nap_io::trace::{ReportHeader, TraceReader, TraceWriter};
+use nap_io::FormatError;
 use std::process::ExitCode;
 
 /// Measured traces -> corrected angular and linear accelerations (the field
@@ -86,6 +88,7 @@ fn read_field(path: &str) -> Result<FieldMatrices> {
 }
 
 /// Writes the corrected run, checking it against the reference if asked.
+/// Formatting runs on its own thread (see `nap::pipeline`).
 fn write_run(
     samples: impl Iterator<Item = Result<TraceSample>>,
     header: &ReportHeader,
@@ -100,15 +103,20 @@ fn write_run(
         }
     };
     let out = Output::create(args.output.as_deref()).context("cannot create the output")?;
-    let mut w = TraceWriter::new(out, args.format.into(), header)?;
+    let writer = TraceWriter::new(out, args.format.into(), header)?;
+    let mut sink = WriteBehind::spawn(
+        writer,
+        |w, s: &TraceSample| Ok(w.write(s)?),
+        |w| Ok(w.finish()?),
+    );
     for s in samples {
         let s = s?;
         if let Some(r) = reference.as_mut() {
             r.compare(&s)?;
         }
-        w.write(&s)?;
+        sink.write(s)?;
     }
-    w.finish()?.commit().context("cannot write the output")?;
+    sink.finish()?.commit().context("cannot write the output")?;
     if let Some(r) = reference {
         eprint!("{}", r.finish()?);
     }
@@ -127,8 +135,13 @@ fn run(args: Args) -> Result<()> {
         return write_run(run.map(|s| s.map_err(anyhow::Error::from)), &header, &args);
     };
     let name = display_name(path, true);
-    let r = open_input(path).with_context(|| format!("cannot open {name}"))?;
-    let (_kind, mut samples) = nap_io::experimental::measured_samples(r, &name, 1.0)?;
+    // Parsing runs on its own thread, ahead of the model.
+    let (p, n) = (path.clone(), name.clone());
+    let mut samples: Box<dyn Iterator<Item = Result<(f64, Vec6), FormatError>>> =
+        Box::new(ReadAhead::spawn(move || {
+            let r = open_input(&p).map_err(|e| FormatError::io(&n, e))?;
+            Ok(nap_io::experimental::measured_samples(r, &n, 1.0)?.1)
+        }));
     let mut end = args.end;
     if end.is_none() && args.format == FormatArg::Report {
         // The report layout states FTIME before the first sample; to know it

@@ -1,11 +1,11 @@
 //! `uds2ascii`: an NHTSA UDS-1992 signal file to ASCII, the report's
 //! UDS2ASCII (Appendix I). The reading is `nap_io::uds`; this is glue.
 
-use std::io;
 use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Parser;
+use nap::cli::main_with;
 use nap_io::output::{display_name, read_input, Output};
 use nap_io::uds;
 
@@ -44,15 +44,7 @@ struct Args {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    match run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        // A reader that stops early (`| head`) is not a failure.
-        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("uds2ascii: {e:#}");
-            ExitCode::FAILURE
-        }
-    }
+    main_with("uds2ascii", || run(&args))
 }
 
 fn run(args: &Args) -> anyhow::Result<()> {
@@ -76,12 +68,4 @@ fn run(args: &Args) -> anyhow::Result<()> {
     }
     .and_then(|()| out.commit())
     .with_context(|| format!("writing {out_name}"))
-}
-
-/// Whether the error came from writing to a closed pipe.
-fn is_broken_pipe(e: &anyhow::Error) -> bool {
-    e.chain().any(|c| {
-        c.downcast_ref::<io::Error>()
-            .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
-    })
 }

@@ -55,6 +55,9 @@ enum Inner {
         tmp: BufWriter<tempfile::NamedTempFile>,
         target: PathBuf,
     },
+    /// An existing target that is not a regular file (`/dev/null`, a FIFO):
+    /// renaming over it would replace the device, so it is written directly.
+    Special(BufWriter<File>),
 }
 
 impl Output {
@@ -72,14 +75,28 @@ impl Output {
                         "is a directory, not a file",
                     ));
                 }
+                if let Ok(meta) = std::fs::metadata(&target) {
+                    if !meta.is_file() {
+                        let f = std::fs::OpenOptions::new().write(true).open(&target)?;
+                        return Ok(Output {
+                            inner: Inner::Special(BufWriter::with_capacity(BUF, f)),
+                        });
+                    }
+                }
                 let dir = match target.parent() {
                     Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
                     _ => PathBuf::from("."),
                 };
-                let tmp = tempfile::Builder::new()
-                    .prefix(".nap-")
-                    .suffix(".tmp")
-                    .tempfile_in(&dir)?;
+                let mut builder = tempfile::Builder::new();
+                builder.prefix(".nap-").suffix(".tmp");
+                // Ordinary file permissions (0666 less the umask), not the
+                // temporary file's private 0600.
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt;
+                    builder.permissions(std::fs::Permissions::from_mode(0o666));
+                }
+                let tmp = builder.tempfile_in(&dir)?;
                 Ok(Output {
                     inner: Inner::File {
                         tmp: BufWriter::with_capacity(BUF, tmp),
@@ -94,9 +111,13 @@ impl Output {
     pub fn commit(self) -> io::Result<()> {
         match self.inner {
             Inner::Stdout(mut w) => w.flush(),
+            Inner::Special(mut w) => w.flush(),
             Inner::File { tmp, target } => {
                 let tmp = tmp.into_inner().map_err(|e| e.into_error())?;
-                tmp.as_file().sync_all()?;
+                // No fsync: the promise is that a failed run leaves no file, not
+                // durability across a power cut, and fsync of a large trace costs
+                // more than computing it.
+
                 tmp.persist(&target).map_err(|e| e.error)?;
                 Ok(())
             }
@@ -108,18 +129,21 @@ impl Write for Output {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         match &mut self.inner {
             Inner::Stdout(w) => w.write(buf),
+            Inner::Special(w) => w.write(buf),
             Inner::File { tmp, .. } => tmp.write(buf),
         }
     }
     fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
         match &mut self.inner {
             Inner::Stdout(w) => w.write_all(buf),
+            Inner::Special(w) => w.write_all(buf),
             Inner::File { tmp, .. } => tmp.write_all(buf),
         }
     }
     fn flush(&mut self) -> io::Result<()> {
         match &mut self.inner {
             Inner::Stdout(w) => w.flush(),
+            Inner::Special(w) => w.flush(),
             Inner::File { tmp, .. } => tmp.flush(),
         }
     }

@@ -1582,6 +1582,23 @@ mod tests {
         }
 
         #[test]
+        fn uds_vax_any_bits_follow_the_doc_rule(b in any::<[u8; 4]>()) {
+            let v = vax_to_f32(b);
+            prop_assert!(v.is_finite());
+            let swapped = f32::from_le_bytes([b[2], b[3], b[0], b[1]]);
+            let exp = (swapped.to_bits() >> 23) & 0xff;
+            if (1..=254).contains(&exp) {
+                // The layout doc's rule: swap the halves, read IEEE, divide
+                // by 4 (one correctly rounded division, as our f64 route).
+                prop_assert_eq!(v.to_bits(), (swapped / 4.0).to_bits());
+            }
+            if exp >= 3 {
+                // Normal in f32 too: the encoding comes back bit for bit.
+                prop_assert_eq!(f32_to_vax(v).unwrap(), b);
+            }
+        }
+
+        #[test]
         fn uds_forms_agree_on_random_values(
             ys in proptest::collection::vec(vax_range(), 1..400),
             nfp in -1000i32..1000,

@@ -162,3 +162,16 @@ impl<T: Send + 'static, R: Send + 'static> WriteBehind<T, R> {
         self.join()
     }
 }
+
+impl<T: Send + 'static, R: Send + 'static> Drop for WriteBehind<T, R> {
+    /// On an early return (an error upstream) the writer thread is stopped
+    /// and joined, so that what it holds, an uncommitted output file above
+    /// all, is dropped (and removed) before the process exits.
+    fn drop(&mut self) {
+        self.tx = None;
+        if let Some(h) = self.handle.take() {
+            // Its result is of no use any more: the run already failed.
+            let _unused = h.join();
+        }
+    }
+}

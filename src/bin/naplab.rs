@@ -23,6 +23,7 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(
     version,
+    allow_negative_numbers = true,
     after_help = "Example (Test 20 of the report):\n  naplab --errors testdata/erterm/ERTERM012.DAT \
                   --wdot-y halfsine:10000,0.1 --acc-x halfsine:50,0.1 -o test20.csv"
 )]

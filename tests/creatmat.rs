@@ -1,0 +1,172 @@
+//! creatmat through the built binary: the shipped matrices, stdin, and
+//! malformed files.
+
+mod support;
+
+use nap_core::Mat6;
+use support::{assert_fails, stdout, testdata, Dir};
+
+const ALL: [&str; 19] = [
+    "ERTERM000",
+    "ERTERM001",
+    "ERTERM002",
+    "ERTERM003",
+    "ERTERM004",
+    "ERTERM005",
+    "ERTERM006",
+    "ERTERM007",
+    "ERTERM008",
+    "ERTERM009",
+    "ERTERM010",
+    "ERTERM011",
+    "ERTERM012",
+    "ERTERM013",
+    "ERTERM014",
+    "ERTERM015",
+    "ERTERM016",
+    "ERTERMA",
+    "ERTERMB",
+];
+
+fn read_coef(text: &str) -> nap_core::SystemMatrices {
+    nap_io::read_coefficients(text.as_bytes(), "out").unwrap()
+}
+
+#[test]
+fn every_shipped_matrix_gives_a_finite_well_conditioned_system() {
+    let d = Dir::new();
+    for m in ALL {
+        let f = testdata(&format!("erterm/{m}.DAT"));
+        let o = d.run("creatmat", &[&f], None);
+        assert!(o.status.success(), "{m}: {}", support::stderr(&o));
+        let sys = read_coef(&stdout(&o));
+        let field = sys.field().unwrap();
+        assert!(field.condition < 10.0, "{m}: condition {}", field.condition);
+        assert!(sys
+            .a_plus_i
+            .iter()
+            .chain(sys.b.iter())
+            .all(|v| v.is_finite()));
+        // [C][A+I] = I
+        assert!((field.c * sys.a_plus_i - Mat6::identity()).amax() < 1e-12);
+    }
+}
+
+#[test]
+fn erterm000_is_the_identity() {
+    let d = Dir::new();
+    let o = d.run("creatmat", &[&testdata("erterm/ERTERM000.DAT")], None);
+    let sys = read_coef(&stdout(&o));
+    assert_eq!(sys.a_plus_i, Mat6::identity());
+    assert_eq!(sys.b, Mat6::zeros());
+    assert_eq!(sys.bi, nap_core::Vec6::zeros());
+}
+
+#[test]
+fn stdin_and_output_file_give_the_same_bytes_as_stdout() {
+    let d = Dir::new();
+    let f = testdata("erterm/ERTERM004.DAT");
+    let direct = stdout(&d.run("creatmat", &[&f], None));
+    let text = std::fs::read(&f).unwrap();
+    let piped = d.run("creatmat", &["-"], Some(&text));
+    assert!(piped.status.success());
+    // Only the provenance comment names the input differently.
+    let strip = |s: &str| {
+        s.lines()
+            .filter(|l| !l.contains("creatmat"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(strip(&direct), strip(&stdout(&piped)));
+    let o = d.run("creatmat", &[&f, "-o", "c.coef"], None);
+    assert!(o.status.success() && o.stdout.is_empty());
+    assert_eq!(d.read("c.coef"), direct);
+}
+
+#[test]
+fn report_model_reproduces_the_printed_formulas() {
+    // ERTERM006: a 1 g bias on the origin y sensor; the printed CA0 drops it.
+    let d = Dir::new();
+    let f = testdata("erterm/ERTERM006.DAT");
+    let exact = read_coef(&stdout(&d.run("creatmat", &[&f], None)));
+    let report = read_coef(&stdout(&d.run(
+        "creatmat",
+        &[&f, "--model", "report"],
+        None,
+    )));
+    let g = nap_core::constants::G;
+    assert!((exact.bi[2] + g / 3.0).abs() < 1e-12);
+    assert_eq!(report.bi[2], 0.0);
+    assert_eq!(exact.bi[4], g);
+}
+
+const GOOD: &str = "0,0.001,0.1,1.5\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n\
+0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n0,0,0,0,0,0,0\n";
+
+/// GOOD with line `n` (1-based) replaced.
+fn with_line(n: usize, line: &str) -> String {
+    let mut v: Vec<&str> = GOOD.lines().collect();
+    v[n - 1] = line;
+    v.join("\n") + "\n"
+}
+
+fn bad(name: &str, text: &str, needle: &str) {
+    let d = Dir::new();
+    let f = d.write(name, text);
+    let o = d.run("creatmat", &[f.to_str().unwrap(), "-o", "out.coef"], None);
+    assert_fails(&o, "creatmat", needle);
+    assert_eq!(d.files(), vec![name.to_string()], "no output left behind");
+}
+
+#[test]
+fn ten_rows_are_refused() {
+    bad("e.dat", &format!("{GOOD}0,0,0,0,0,0,0\n"), "e.dat:11:");
+}
+
+#[test]
+fn a_short_row_is_refused() {
+    bad("e.dat", &with_line(2, "0,0,0,0,0,0"), "e.dat:2:");
+}
+
+#[test]
+fn a_word_is_refused() {
+    bad("e.dat", &with_line(3, "0,0,zero,0,0,0,0"), "e.dat:3:");
+}
+
+#[test]
+fn nan_is_refused() {
+    bad("e.dat", &with_line(5, "0,NaN,0,0,0,0,0"), "e.dat:5:");
+}
+
+#[test]
+fn a_zero_arm_is_refused() {
+    bad("e.dat", &with_line(1, "0,0.001,0.1,0"), "e.dat:1:");
+}
+
+#[test]
+fn an_empty_file_is_refused() {
+    bad("e.dat", "", "e.dat");
+}
+
+#[test]
+fn a_missing_file_is_refused() {
+    let d = Dir::new();
+    let o = d.run("creatmat", &["nope.dat", "-o", "out.coef"], None);
+    assert_fails(&o, "creatmat", "nope.dat");
+    assert!(d.files().is_empty());
+}
+
+#[test]
+fn a_singular_system_is_an_error_not_a_division_by_zero() {
+    // E011 = -1: the origin x sensor sees nothing of x; row 4 of [A+I] is 0.
+    bad("e.dat", &with_line(2, "0,-1,0,0,0,0,0"), "singular");
+}
+
+#[test]
+fn an_ill_conditioned_system_gives_its_condition_number() {
+    bad(
+        "e.dat",
+        &with_line(2, "0,-0.99999999999999,0,0,0,0,0"),
+        "condition number",
+    );
+}

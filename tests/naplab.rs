@@ -1,0 +1,201 @@
+//! naplab through the built binary.
+
+mod support;
+
+use nap_io::{TraceReader, TRACE_NAMES};
+use support::{assert_fails, csv_rows, stdout, testdata, Dir};
+
+fn lab(d: &Dir, args: &[&str]) -> String {
+    let o = d.run("naplab", args, None);
+    assert!(o.status.success(), "{}", support::stderr(&o));
+    stdout(&o)
+}
+
+#[test]
+fn defaults_come_from_the_error_file_header() {
+    // ERTERM009's header: STIME 0, DTIME 0.001, FTIME 0.1 -> 101 samples.
+    let d = Dir::new();
+    let out = lab(
+        &d,
+        &[
+            "--errors",
+            &testdata("erterm/ERTERM009.DAT"),
+            "--wdot-y",
+            "halfsine:20000,0.1",
+        ],
+    );
+    assert_eq!(out.lines().next().unwrap(), TRACE_NAMES.join(","));
+    let rows = csv_rows(&out);
+    assert_eq!(rows.len(), 101);
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[100][0], 0.1);
+    assert_eq!(rows[37][0], 37.0 * 0.001);
+}
+
+#[test]
+fn csv_and_report_layouts_read_back_identical() {
+    let d = Dir::new();
+    let e = testdata("erterm/ERTERM004.DAT");
+    let common = [
+        "--errors",
+        e.as_str(),
+        "--wdot-x",
+        "sine:3000,7",
+        "--wdot-z",
+        "halfsine:9000,0.08",
+        "--acc-y",
+        "halfsine:40,0.05",
+        "--omega0",
+        "1.5,-2,30",
+    ];
+    let csv = lab(&d, &common);
+    let report = lab(&d, &[&common[..], &["--format", "report"]].concat());
+    assert!(report.starts_with(" STIME DTIME FTIME R\n"));
+    let a: Vec<_> = TraceReader::new(csv.as_bytes(), "csv")
+        .unwrap()
+        .map(|s| s.unwrap())
+        .collect();
+    let b: Vec<_> = TraceReader::new(report.as_bytes(), "report")
+        .unwrap()
+        .map(|s| s.unwrap())
+        .collect();
+    assert_eq!(a.len(), 101);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn no_sample_limit() {
+    // NAPLABG stopped at 5000 samples; 20,001 here.
+    let d = Dir::new();
+    let out = lab(
+        &d,
+        &[
+            "--errors",
+            &testdata("erterm/ERTERM009.DAT"),
+            "--wdot-y",
+            "halfsine:20000,0.1",
+            "--dt",
+            "5e-6",
+            "-o",
+            "-",
+        ],
+    );
+    assert_eq!(csv_rows(&out).len(), 20_001);
+}
+
+#[test]
+fn experimental_input_matches_pulses_at_the_samples() {
+    // A 7-column file (in/s^2, rad/s^2) holding the pulse's own samples:
+    // at the sample times the true inputs are the samples themselves.
+    let d = Dir::new();
+    let mut text = String::from("# t ax ay az wdotx wdoty wdotz\n");
+    for i in 0..=100 {
+        let t = i as f64 * 0.001;
+        let w = 20_000.0 * (std::f64::consts::PI * t / 0.1).sin();
+        text += &format!("{t} 0 0 0 0 {w} 0\n");
+    }
+    d.write("in.txt", &text);
+    let out = lab(
+        &d,
+        &[
+            "--errors",
+            &testdata("erterm/ERTERM009.DAT"),
+            "--input",
+            "in.txt",
+        ],
+    );
+    let rows = csv_rows(&out);
+    assert_eq!(rows.len(), 101);
+    let expected: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(' ').nth(5).unwrap().parse().unwrap())
+        .collect();
+    for (r, w) in rows.iter().zip(&expected) {
+        assert_eq!(r[8], *w);
+    }
+}
+
+fn bad_input(text: &str, needle: &str) {
+    let d = Dir::new();
+    d.write("in.txt", text);
+    let o = d.run(
+        "naplab",
+        &[
+            "--errors",
+            &testdata("erterm/ERTERM009.DAT"),
+            "--input",
+            "in.txt",
+            "--end",
+            "0.002",
+            "-o",
+            "out.csv",
+        ],
+        None,
+    );
+    assert_fails(&o, "naplab", needle);
+    assert_eq!(d.files(), vec!["in.txt".to_string()]);
+}
+
+#[test]
+fn a_non_increasing_time_names_its_line() {
+    bad_input(
+        "0 0 0 0 0 0 0\n0.001 0 0 0 0 0 0\n0.001 0 0 0 0 0 0\n0.002 0 0 0 0 0 0\n",
+        "in.txt:3:",
+    );
+}
+
+#[test]
+fn a_row_of_six_columns_names_its_line() {
+    bad_input(
+        "0 0 0 0 0 0 0\n0.001 0 0 0 0 0\n0.002 0 0 0 0 0 0\n",
+        "in.txt:2:",
+    );
+}
+
+#[test]
+fn nan_in_the_input_names_its_line() {
+    bad_input(
+        "0 0 0 0 0 0 0\n0.001 0 0 nan 0 0 0\n0.002 0 0 0 0 0 0\n",
+        "in.txt:2:",
+    );
+}
+
+#[test]
+fn an_input_shorter_than_the_run_is_an_error() {
+    bad_input("0 0 0 0 0 0 0\n0.001 0 0 0 0 0 0\n", "in.txt");
+}
+
+#[test]
+fn bad_flags_are_errors() {
+    let d = Dir::new();
+    let e = testdata("erterm/ERTERM009.DAT");
+    let o = d.run(
+        "naplab",
+        &["--errors", &e, "--wdot-y", "square:1,2", "-o", "o.csv"],
+        None,
+    );
+    assert_fails(&o, "naplab", "unknown pulse kind 'square'");
+    let o = d.run(
+        "naplab",
+        &["--errors", &e, "--dt", "0", "-o", "o.csv"],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(support::stderr(&o).contains("must be > 0"));
+    let o = d.run(
+        "naplab",
+        &["--errors", &e, "--dt", "-0.001", "-o", "o.csv"],
+        None,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let o = d.run(
+        "naplab",
+        &[
+            "--errors", &e, "--start", "0.1", "--end", "0", "-o", "o.csv",
+        ],
+        None,
+    );
+    assert_fails(&o, "naplab", "lies before the start");
+    assert!(d.files().is_empty());
+}

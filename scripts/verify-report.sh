@@ -44,8 +44,6 @@ peak() {
           printf "%.1f rad/s² at %.5f s", v[k] - 0.25 * (v[k-1] - v[k+1]) * s, t[k] + s * (t[k+1] - t[k]) }' "$1"
 }
 
-row() { printf '| %s | %s | %s | %s | %s |\n' "$@"; }
-
 cat <<'HEAD'
 # Verification against the report
 
@@ -62,8 +60,12 @@ captions give a number.
 Half-sines of 0.1 s, no linear input, 1,000 samples/s. Tests 1, 3, 5 are
 about y only; 2, 4, 6, 7 about all three axes.
 
-| test | run | report | ours, Euler | ours, RK4 |
-|---|---|---|---|---|
+The last column reruns the report's NAPFLDRK as listed (`--method
+rk4-frozen`: inputs frozen at the end of each step), to show where its
+residuals came from.
+
+| test | run | report | ours, Euler | ours, RK4 | NAPFLDRK as listed |
+|---|---|---|---|---|---|
 HEAD
 
 y_only=(--wdot-y halfsine:20000,0.1)
@@ -86,8 +88,9 @@ for t in "${tests[@]}"; do
   c=$(coef "$E/$m.DAT")
   read -r ea el <<<"$(residual "$lab" "$c" euler)"
   read -r ra rl <<<"$(residual "$lab" "$c" rk4)"
-  row "$num" "$m, $what rad/s²; apparent $(apparent "$lab") g" "$report" \
-      "$el g (angular $ea)" "$rl g (angular $ra)"
+  read -r fa fl <<<"$(residual "$lab" "$c" rk4-frozen)"
+  printf '| %s | %s | %s | %s | %s | %s |\n' "$num" "$m, $what rad/s²; apparent $(apparent "$lab") g" \
+      "$report" "$el g (angular $ea)" "$rl g (angular $ra)" "$fl g (angular $fa)"
 done
 
 cat <<'MID'

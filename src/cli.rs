@@ -170,6 +170,9 @@ pub enum MethodArg {
     Rk4,
     /// NAPFLDEUL: w(n+1) = w(n) + dt * wdot(n).
     Euler,
+    /// NAPFLDRK as listed: RK4 with the inputs frozen at the step's end
+    /// (first order; only to reproduce the report's residuals).
+    Rk4Frozen,
 }
 
 impl From<MethodArg> for Method {
@@ -177,6 +180,7 @@ impl From<MethodArg> for Method {
         match m {
             MethodArg::Rk4 => Method::Rk4,
             MethodArg::Euler => Method::Euler,
+            MethodArg::Rk4Frozen => Method::Rk4Frozen,
         }
     }
 }

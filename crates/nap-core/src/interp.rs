@@ -184,10 +184,14 @@ where
     /// by more than the window keeps (a few samples).
     pub fn value(&mut self, t: f64) -> Result<Vec6, StreamError<E>> {
         let half = self.interp.points() / 2;
-        // Read until `half` samples lie beyond t (or the record ends).
+        // Read until `half` samples lie beyond t and the window holds a full
+        // stencil (or the record ends): at the record's start the stencil
+        // leans forward rather than shrinking to a lower degree.
+        let points = self.interp.points();
         loop {
             let n = self.window.len();
-            if (n >= half && n > 0 && self.window[n - half].0 > t) || self.exhausted {
+            let ahead = n >= half && n > 0 && self.window[n - half].0 > t;
+            if (ahead && n >= points) || self.exhausted {
                 break;
             }
             self.pull()?;
@@ -229,8 +233,9 @@ where
                 return Err(StreamError::OutOfRange { t, first, last });
             }
         }
-        // Drop samples the stencil can no longer need, keeping `half` behind.
-        let keep_from = k.saturating_sub(half);
+        // Drop samples the stencil can no longer need: keep `half` behind t,
+        // and a full stencil near the record's end.
+        let keep_from = k.saturating_sub(half).min(n.saturating_sub(points));
         if keep_from > 0 {
             self.window.drain(..keep_from);
         }

@@ -38,14 +38,20 @@ pub enum Method {
     Rk4,
     /// NAPFLDEUL: `w(n+1) = w(n) + dt * wdot(n)`.
     Euler,
+    /// NAPFLDRK as listed: an accurate integrator (IMSL DVERK there, RK4
+    /// here) whose right-hand side sees the inputs frozen at the end of the
+    /// step (FCN1 reads TIME, the step's end, instead of its argument X).
+    /// Kept only to reproduce the report's residuals; first order.
+    Rk4Frozen,
 }
 
 impl Method {
-    /// Parses `rk4` or `euler`.
+    /// Parses `rk4`, `euler` or `rk4-frozen`.
     pub fn parse(s: &str) -> Option<Method> {
         match s {
             "rk4" => Some(Method::Rk4),
             "euler" => Some(Method::Euler),
+            "rk4-frozen" => Some(Method::Rk4Frozen),
             _ => None,
         }
     }
@@ -111,9 +117,15 @@ impl<S: Signal, P: Plant> Run<S, P> {
                         self.w = w + k1 * h;
                         (t1, self.signal.at(t1)?)
                     }
-                    Method::Rk4 => {
-                        let xm = self.signal.at(t0 + 0.5 * h)?;
-                        let x1 = self.signal.at(t1)?;
+                    Method::Rk4 | Method::Rk4Frozen => {
+                        // Times asked of the signal never decrease.
+                        let (k1, xm, x1) = if self.method == Method::Rk4Frozen {
+                            let x1 = self.signal.at(t1)?;
+                            (self.plant.rate(&x1, &w), x1, x1)
+                        } else {
+                            let xm = self.signal.at(t0 + 0.5 * h)?;
+                            (k1, xm, self.signal.at(t1)?)
+                        };
                         let k2 = self.plant.rate(&xm, &(w + k1 * (0.5 * h)));
                         let k3 = self.plant.rate(&xm, &(w + k2 * (0.5 * h)));
                         let k4 = self.plant.rate(&x1, &(w + k3 * h));

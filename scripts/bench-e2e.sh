@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# End-to-end throughput and peak memory of napfld on a long 7-column record:
+# parse, RK4 correction, CSV output. Figures go in docs/PERFORMANCE.md.
+#
+#   scripts/bench-e2e.sh [SAMPLES]     (default 1,000,000)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+n=${1:-1000000}
+cargo build --release --quiet --bin creatmat --bin napfld
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# A smooth record at 100,000 samples/s, every value at full precision.
+awk -v n="$n" 'BEGIN { dt = 1e-5; pi = 3.141592653589793
+  for (i = 0; i < n; i++) { t = i * dt; s = sin(2 * pi * 7 * t)
+    printf "%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", t, 300 * s, 200 * cos(3 * t), -100 * s * s,
+      2000 * sin(5 * t), 1500 * s, -1000 * cos(11 * t) } }' > "$work/in.txt"
+target/release/creatmat testdata/erterm/ERTERM004.DAT -o "$work/c.coef"
+for run in 1 2 3; do
+  /usr/bin/time -f "%e %M" -o "$work/time" \
+    target/release/napfld --coef "$work/c.coef" --input "$work/in.txt" -o "$work/out.csv"
+  read -r secs kb < "$work/time"
+  awk -v n="$n" -v s="$secs" -v kb="$kb" -v r="$run" \
+    'BEGIN { printf "run %d: %d samples in %.2f s = %.2f M samples/s, peak RSS %.1f MB\n", r, n, s, n / s / 1e6, kb / 1024 }'
+done
+echo "input $(du -h "$work/in.txt" | cut -f1), output $(du -h "$work/out.csv" | cut -f1), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"

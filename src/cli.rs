@@ -1,7 +1,7 @@
 //! What the tools share: error reporting and exit codes, the pulse flags,
 //! `--omega0`, and the value enums of the command lines.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, ValueEnum};
 use nap_core::{Interp, Method, Model, Pulse, PulseSet, Vec3};
 use std::process::ExitCode;
@@ -28,28 +28,33 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
+/// Parses a pulse flag's SPEC (a usage error, exit 2, when it does not).
+pub fn parse_pulse(s: &str) -> Result<Pulse, String> {
+    Pulse::parse(s).map_err(|e| e.to_string())
+}
+
 /// The six analytic input flags (DESIGN "PULSES"); each defaults to zero.
 #[derive(Debug, Clone, Args)]
 pub struct PulseArgs {
     /// Angular acceleration about x (rad/s^2): halfsine:PEAK,DURATION |
     /// sine:AMPLITUDE,FREQ_HZ[,PHASE_RAD] | const:VALUE
-    #[arg(long = "wdot-x", value_name = "SPEC")]
-    pub wdot_x: Option<String>,
+    #[arg(long = "wdot-x", value_name = "SPEC", value_parser = parse_pulse)]
+    pub wdot_x: Option<Pulse>,
     /// Angular acceleration about y (rad/s^2), same SPEC forms
-    #[arg(long = "wdot-y", value_name = "SPEC")]
-    pub wdot_y: Option<String>,
+    #[arg(long = "wdot-y", value_name = "SPEC", value_parser = parse_pulse)]
+    pub wdot_y: Option<Pulse>,
     /// Angular acceleration about z (rad/s^2), same SPEC forms
-    #[arg(long = "wdot-z", value_name = "SPEC")]
-    pub wdot_z: Option<String>,
+    #[arg(long = "wdot-z", value_name = "SPEC", value_parser = parse_pulse)]
+    pub wdot_z: Option<Pulse>,
     /// Linear acceleration along x (g), same SPEC forms
-    #[arg(long = "acc-x", value_name = "SPEC")]
-    pub acc_x: Option<String>,
+    #[arg(long = "acc-x", value_name = "SPEC", value_parser = parse_pulse)]
+    pub acc_x: Option<Pulse>,
     /// Linear acceleration along y (g), same SPEC forms
-    #[arg(long = "acc-y", value_name = "SPEC")]
-    pub acc_y: Option<String>,
+    #[arg(long = "acc-y", value_name = "SPEC", value_parser = parse_pulse)]
+    pub acc_y: Option<Pulse>,
     /// Linear acceleration along z (g), same SPEC forms
-    #[arg(long = "acc-z", value_name = "SPEC")]
-    pub acc_z: Option<String>,
+    #[arg(long = "acc-z", value_name = "SPEC", value_parser = parse_pulse)]
+    pub acc_z: Option<Pulse>,
 }
 
 impl PulseArgs {
@@ -58,7 +63,7 @@ impl PulseArgs {
         self.specs().iter().any(|(_, s)| s.is_some())
     }
 
-    fn specs(&self) -> [(&'static str, &Option<String>); 6] {
+    fn specs(&self) -> [(&'static str, &Option<Pulse>); 6] {
         [
             ("--wdot-x", &self.wdot_x),
             ("--wdot-y", &self.wdot_y),
@@ -69,21 +74,18 @@ impl PulseArgs {
         ]
     }
 
-    /// The pulse set, naming the flag of a spec that does not parse.
-    pub fn pulses(&self) -> Result<PulseSet> {
+    /// The pulse set (absent channels zero).
+    pub fn pulses(&self) -> PulseSet {
         let mut out = PulseSet::ZERO;
-        for (i, (flag, spec)) in self.specs().into_iter().enumerate() {
-            let p = match spec {
-                None => Pulse::ZERO,
-                Some(s) => Pulse::parse(s).with_context(|| format!("{flag}"))?,
-            };
+        for (i, (_, spec)) in self.specs().into_iter().enumerate() {
+            let p = spec.unwrap_or(Pulse::ZERO);
             if i < 3 {
                 out.angular[i] = p;
             } else {
                 out.linear_g[i - 3] = p;
             }
         }
-        Ok(out)
+        out
     }
 }
 

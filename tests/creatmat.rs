@@ -170,3 +170,52 @@ fn an_ill_conditioned_system_gives_its_condition_number() {
         "condition number",
     );
 }
+
+mod properties {
+    use nap_core::{Coefficients, ErrorTerms, Mat6, Model, SystemMatrices};
+    use proptest::prelude::*;
+
+    /// Random small error terms: biases up to 50 in/s^2, sensitivities up
+    /// to 5 %, location errors up to 0.4 in, arms 1-3 in.
+    fn terms() -> impl Strategy<Value = ErrorTerms> {
+        (
+            prop::array::uniform9(prop::array::uniform7(-1.0f64..1.0)),
+            prop::array::uniform3(1.0f64..3.0),
+        )
+            .prop_map(|(rows, arms)| {
+                let mut t = ErrorTerms::perfect(1.5);
+                t.arms = nap_core::Arms(arms);
+                for (r, src) in t.rows.iter_mut().zip(rows) {
+                    r[0] = 50.0 * src[0];
+                    for k in 1..4 {
+                        r[k] = 0.05 * src[k];
+                    }
+                    for k in 4..7 {
+                        r[k] = 0.4 * src[k];
+                    }
+                }
+                t
+            })
+    }
+
+    proptest! {
+        #[test]
+        fn c_times_a_plus_i_is_the_identity(t in terms()) {
+            let sys = SystemMatrices::from_coefficients(&Coefficients::from_error_terms(&t, Model::Exact));
+            let f = sys.field().unwrap();
+            prop_assert!((f.c * sys.a_plus_i - Mat6::identity()).amax() <= 1e-12);
+        }
+
+        #[test]
+        fn the_written_coefficient_file_reads_back_bit_identical(t in terms()) {
+            let sys = SystemMatrices::from_coefficients(&Coefficients::from_error_terms(&t, Model::Exact));
+            let f = sys.field().unwrap();
+            let mut buf = Vec::new();
+            nap_io::write_coefficients(&mut buf, &["test"], &sys, &f).unwrap();
+            let back = nap_io::read_coefficients(&buf[..], "buf").unwrap();
+            prop_assert_eq!(back, sys);
+            // And the recomputed field matrices are the same bits too.
+            prop_assert_eq!(back.field().unwrap(), f);
+        }
+    }
+}

@@ -175,7 +175,8 @@ fn bad_flags_are_errors() {
         &["--errors", &e, "--wdot-y", "square:1,2", "-o", "o.csv"],
         None,
     );
-    assert_fails(&o, "naplab", "unknown pulse kind 'square'");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(support::stderr(&o).contains("unknown pulse kind 'square'"));
     let o = d.run(
         "naplab",
         &["--errors", &e, "--dt", "0", "-o", "o.csv"],

@@ -51,9 +51,11 @@ fn run(args: Args) -> Result<()> {
         env!("CARGO_PKG_VERSION"),
         args.errfile
     )];
-    let mut out = Output::create(args.output.as_deref()).context("cannot create the output")?;
+    let mut out = Output::create(args.output.as_deref())
+        .with_context(|| format!("cannot create {}", args.output.as_deref().unwrap_or("-")))?;
     nap_io::coef::write_coefficients(&mut out, &header, &sys, &field)?;
-    out.commit().context("cannot write the output")?;
+    out.commit()
+        .with_context(|| format!("cannot write {}", args.output.as_deref().unwrap_or("-")))?;
     Ok(())
 }
 

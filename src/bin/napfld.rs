@@ -103,7 +103,8 @@ fn write_run(
             Some(Residuals::new(TraceReader::new(r, &name)?, name))
         }
     };
-    let out = Output::create(args.output.as_deref()).context("cannot create the output")?;
+    let out = Output::create(args.output.as_deref())
+        .with_context(|| format!("cannot create {}", args.output.as_deref().unwrap_or("-")))?;
     let writer = TraceWriter::new(out, args.format.into(), header)?;
     let mut sink = WriteBehind::spawn(
         writer,
@@ -117,7 +118,9 @@ fn write_run(
         }
         sink.write(s)?;
     }
-    sink.finish()?.commit().context("cannot write the output")?;
+    sink.finish()?
+        .commit()
+        .with_context(|| format!("cannot write {}", args.output.as_deref().unwrap_or("-")))?;
     if let Some(r) = reference {
         eprint!("{}", r.finish()?);
     }
@@ -132,7 +135,7 @@ fn run(args: Args) -> Result<()> {
         let (start, dt) = (args.start.unwrap_or(0.0), args.dt.unwrap_or(PULSE_DT));
         let grid = TimeGrid::new(start, args.end.unwrap_or(PULSE_END), dt)?;
         let header = ReportHeader::new(start, dt, grid.t(grid.steps), nap_core::Arms::equal(0.0));
-        let run = field_run(fm, args.pulses.pulses()?, grid, method, omega0);
+        let run = field_run(fm, args.pulses.pulses(), grid, method, omega0);
         return write_run(run.map(|s| s.map_err(anyhow::Error::from)), &header, &args);
     };
     let name = display_name(path, true);

@@ -3,7 +3,8 @@
 use anyhow::{bail, Context, Result};
 use clap::Parser;
 use nap::cli::{
-    main_with, parse_finite, parse_omega0, parse_step, FormatArg, InterpArg, ModelArg, PulseArgs,
+    main_with, parse_finite, parse_omega0, parse_step, stream_error, FormatArg, InterpArg,
+    ModelArg, PulseArgs,
 };
 use nap_core::{lab_run, Coefficients, SampleStream, SystemMatrices, TimeGrid, TraceSample, Vec3};
 use nap_io::output::{open_input, Output};
@@ -72,12 +73,15 @@ fn write_run<E>(
 where
     E: std::error::Error + Send + Sync + 'static,
 {
-    let out = Output::create(args.output.as_deref()).context("cannot create the output")?;
+    let out = Output::create(args.output.as_deref())
+        .with_context(|| format!("cannot create {}", args.output.as_deref().unwrap_or("-")))?;
     let mut w = TraceWriter::new(out, args.format.into(), header)?;
     for s in run {
         w.write(&s?)?;
     }
-    w.finish()?.commit().context("cannot write the output")?;
+    w.finish()?
+        .commit()
+        .with_context(|| format!("cannot write {}", args.output.as_deref().unwrap_or("-")))?;
     Ok(())
 }
 
@@ -96,7 +100,7 @@ fn run(args: Args) -> Result<()> {
     (header.stime, header.dtime, header.ftime) = (start, dt, grid.t(grid.steps));
     match &args.input {
         None => write_run(
-            lab_run(sys, args.pulses.pulses()?, grid, omega0),
+            lab_run(sys, args.pulses.pulses(), grid, omega0),
             &header,
             &args,
         ),
@@ -105,7 +109,11 @@ fn run(args: Args) -> Result<()> {
             let name = nap_io::output::display_name(path, true);
             let (_kind, samples) = nap_io::experimental::true_samples(r, &name, 1.0)?;
             let mut stream = SampleStream::new(samples, args.interp.into());
-            if !stream.reaches(grid.t(grid.steps))? {
+            stream.first_time().map_err(|e| stream_error(&name, e))?;
+            if !stream
+                .reaches(grid.t(grid.steps))
+                .map_err(|e| stream_error(&name, e))?
+            {
                 bail!(
                     "{name}: the record ends before the run's end time {} s; give --end",
                     grid.t(grid.steps)

@@ -26,8 +26,8 @@ pub enum FormatError {
     Io {
         /// Display name of the input.
         name: String,
-        /// What the operating system said.
-        #[source]
+        /// What the operating system said. Not marked `#[source]`: it is
+        /// already part of the message, and `{:#}` would print it twice.
         source: io::Error,
     },
     /// The input was read but a line of it is not what the format requires.

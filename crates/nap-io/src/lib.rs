@@ -19,6 +19,7 @@ pub mod output;
 pub mod trace;
 pub mod uds;
 
+pub use channels::{read_channel, read_channel_path, Channel, ChannelError, Quantity, Unit};
 pub use coef::{read_coefficients, write_coefficients};
 pub use error::{FormatError, ParseError};
 pub use erterm::{read_error_terms, read_error_terms_path, write_error_terms};

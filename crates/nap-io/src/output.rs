@@ -96,7 +96,15 @@ impl Output {
                     use std::os::unix::fs::PermissionsExt;
                     builder.permissions(std::fs::Permissions::from_mode(0o666));
                 }
-                let tmp = builder.tempfile_in(&dir)?;
+                // tempfile's error names its own temporary path; the user
+                // should see the operating system's reason only (the caller
+                // names the path the user gave).
+                let tmp = builder
+                    .tempfile_in(&dir)
+                    .map_err(|e| match e.raw_os_error() {
+                        Some(code) => io::Error::from_raw_os_error(code),
+                        None => io::Error::new(e.kind(), e.kind().to_string()),
+                    })?;
                 Ok(Output {
                     inner: Inner::File {
                         tmp: BufWriter::with_capacity(BUF, tmp),

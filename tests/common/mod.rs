@@ -1,0 +1,296 @@
+//! Shared helpers of the CLI tests: run a built tool in a fresh temporary
+//! directory, write fixtures, feed stdin on a thread (so a tool that writes
+//! a lot before it reads all its input cannot deadlock the test), and check
+//! exit codes, stderr and what a failed run left behind.
+//!
+//! Each test binary uses a different subset, hence the `allow`.
+#![allow(dead_code)]
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// The built tool called `tool`.
+pub fn exe(tool: &str) -> &'static str {
+    match tool {
+        "creatmat" => env!("CARGO_BIN_EXE_creatmat"),
+        "naplab" => env!("CARGO_BIN_EXE_naplab"),
+        "napfld" => env!("CARGO_BIN_EXE_napfld"),
+        "conv" => env!("CARGO_BIN_EXE_conv"),
+        "expfile" => env!("CARGO_BIN_EXE_expfile"),
+        "uds2ascii" => env!("CARGO_BIN_EXE_uds2ascii"),
+        other => panic!("no tool {other}"),
+    }
+}
+
+/// The directory of the built tools (to put on PATH for shell pipelines).
+pub fn bin_dir() -> PathBuf {
+    Path::new(exe("conv")).parent().unwrap().to_path_buf()
+}
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A shipped error-term matrix, e.g. `erterm("ERTERM009.DAT")`.
+pub fn erterm(name: &str) -> PathBuf {
+    root().join("testdata/erterm").join(name)
+}
+
+/// What a finished run gave.
+#[derive(Debug)]
+pub struct Run {
+    /// Exit code (-1 if killed by a signal).
+    pub code: i32,
+    /// Everything written to stdout.
+    pub stdout: Vec<u8>,
+    /// Everything written to stderr, as text.
+    pub stderr: String,
+}
+
+impl Run {
+    /// stdout as text.
+    pub fn out(&self) -> &str {
+        std::str::from_utf8(&self.stdout).expect("stdout is UTF-8")
+    }
+
+    /// Asserts exit 0 and returns self.
+    #[track_caller]
+    pub fn ok(&self) -> &Run {
+        assert_eq!(self.code, 0, "expected success; stderr:\n{}", self.stderr);
+        self
+    }
+
+    /// Asserts exit 0 and an empty stderr.
+    #[track_caller]
+    pub fn quiet_ok(&self) -> &Run {
+        self.ok();
+        assert_eq!(self.stderr, "", "expected nothing on stderr");
+        self
+    }
+
+    /// Asserts a data failure (exit 1) whose stderr is exactly one line that
+    /// starts with `<tool>: <prefix>`, and no panic.
+    #[track_caller]
+    pub fn fails(&self, tool: &str, prefix: &str) -> &Run {
+        assert_no_panic(&self.stderr);
+        assert_eq!(self.code, 1, "expected exit 1; stderr:\n{}", self.stderr);
+        let msg = self.stderr.strip_suffix('\n').unwrap_or(&self.stderr);
+        assert!(
+            !msg.contains('\n'),
+            "expected one line on stderr, found:\n{}",
+            self.stderr
+        );
+        let want = format!("{tool}: {prefix}");
+        assert!(
+            msg.starts_with(&want),
+            "expected stderr to start with {want:?}, found:\n{msg}"
+        );
+        self
+    }
+
+    /// Asserts a usage failure: clap's exit 2, its `error: ` message that
+    /// mentions `token`, and no panic.
+    #[track_caller]
+    pub fn usage(&self, token: &str) -> &Run {
+        assert_no_panic(&self.stderr);
+        assert_eq!(self.code, 2, "expected exit 2; stderr:\n{}", self.stderr);
+        assert!(
+            self.stderr.starts_with("error: ") && self.stderr.contains(token),
+            "expected a usage error about {token:?}, found:\n{}",
+            self.stderr
+        );
+        self
+    }
+}
+
+/// Asserts that stderr shows no panic.
+#[track_caller]
+pub fn assert_no_panic(stderr: &str) {
+    assert!(!stderr.contains("panicked"), "the tool panicked:\n{stderr}");
+}
+
+/// A fresh temporary working directory, removed when dropped.
+pub struct Dir {
+    tmp: tempfile::TempDir,
+}
+
+impl Dir {
+    /// A new empty directory.
+    pub fn new() -> Dir {
+        Dir {
+            tmp: tempfile::tempdir().unwrap(),
+        }
+    }
+
+    /// Its path.
+    pub fn path(&self) -> &Path {
+        self.tmp.path()
+    }
+
+    /// The path of `name` in it.
+    pub fn join(&self, name: &str) -> PathBuf {
+        self.path().join(name)
+    }
+
+    /// Writes a fixture and returns its name (relative to the directory, as
+    /// the tools run there and messages then carry the short name).
+    pub fn write(&self, name: &str, content: impl AsRef<[u8]>) -> String {
+        fs::write(self.join(name), content).unwrap();
+        name.to_string()
+    }
+
+    /// Reads a file of the directory as text.
+    pub fn read(&self, name: &str) -> String {
+        fs::read_to_string(self.join(name)).unwrap()
+    }
+
+    /// The names in the directory, sorted (hidden files included, so a
+    /// stray `.nap-*.tmp` shows).
+    pub fn listing(&self) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(self.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    /// Runs `tool` here with `args`.
+    pub fn run(&self, tool: &str, args: &[&str]) -> Run {
+        self.run_stdin(tool, args, None)
+    }
+
+    /// Runs `tool` here with `args`, feeding `stdin` (if any) on a thread.
+    pub fn run_stdin(&self, tool: &str, args: &[&str], stdin: Option<&[u8]>) -> Run {
+        let mut cmd = Command::new(exe(tool));
+        cmd.args(args);
+        self.spawn(cmd, stdin)
+    }
+
+    /// Runs `script` through `sh -c` here, with the built tools first on
+    /// PATH and `testdata` reachable as in the repository root.
+    pub fn sh(&self, script: &str) -> Run {
+        let testdata = self.join("testdata");
+        if !testdata.exists() {
+            symlink_dir(&root().join("testdata"), &testdata);
+        }
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        let mut paths = vec![bin_dir()];
+        paths.extend(std::env::split_paths(&path));
+        let mut cmd = Command::new("sh");
+        cmd.arg("-c")
+            .arg(script)
+            .env("PATH", std::env::join_paths(paths).unwrap());
+        self.spawn(cmd, None)
+    }
+
+    fn spawn(&self, mut cmd: Command, stdin: Option<&[u8]>) -> Run {
+        let mut child = cmd
+            .current_dir(self.path())
+            .stdin(if stdin.is_some() {
+                Stdio::piped()
+            } else {
+                Stdio::null()
+            })
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let feeder = stdin.map(|bytes| {
+            let bytes = bytes.to_vec();
+            let mut pipe = child.stdin.take().unwrap();
+            // A tool may fail and close stdin before reading it all; that
+            // broken pipe is the tool's answer, not the test's failure.
+            std::thread::spawn(move || pipe.write_all(&bytes).ok())
+        });
+        let out = child.wait_with_output().unwrap();
+        if let Some(f) = feeder {
+            f.join().unwrap();
+        }
+        Run {
+            code: out.status.code().unwrap_or(-1),
+            stdout: out.stdout,
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        }
+    }
+}
+
+#[cfg(unix)]
+fn symlink_dir(src: &Path, dst: &Path) {
+    std::os::unix::fs::symlink(src, dst).unwrap();
+}
+
+#[cfg(not(unix))]
+fn symlink_dir(src: &Path, dst: &Path) {
+    std::os::windows::fs::symlink_dir(src, dst).unwrap();
+}
+
+/// The naplab run of the report's Test 6 (ERTERM009, 20,000 rad/s^2
+/// half-sines about all three axes for 0.1 s; no linear input), as the
+/// args after `naplab`.
+pub const TEST6: [&str; 8] = [
+    "--wdot-x",
+    "halfsine:20000,0.1",
+    "--wdot-y",
+    "halfsine:20000,0.1",
+    "--wdot-z",
+    "halfsine:20000,0.1",
+    "--errors",
+    "E.DAT",
+];
+
+/// Writes `E.DAT` (ERTERM009) and `lab.csv`, the naplab run of Test 6, in
+/// `dir` (plus `lab.rep` in the report layout when `report`).
+pub fn test6_lab(dir: &Dir, report: bool) {
+    dir.write("E.DAT", fs::read(erterm("ERTERM009.DAT")).unwrap());
+    let mut args = TEST6.to_vec();
+    args.extend(["-o", "lab.csv"]);
+    dir.run("naplab", &args).quiet_ok();
+    if report {
+        let mut args = TEST6.to_vec();
+        args.extend(["--format", "report", "-o", "lab.rep"]);
+        dir.run("naplab", &args).quiet_ok();
+    }
+}
+
+/// The columns of a CSV with a header row: (names, rows of f64).
+pub fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let names = lines
+        .next()
+        .expect("a header row")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
+        .collect();
+    (names, rows)
+}
+
+/// The data lines of a text file (comments `#`/`*` and blank lines out).
+pub fn data_lines(text: &str) -> Vec<&str> {
+    text.lines()
+        .filter(|l| {
+            let t = l.trim_start();
+            !(t.is_empty() || t.starts_with('#') || t.starts_with('*'))
+        })
+        .collect()
+}
+
+/// The rows of numbers of a blank- and/or comma-separated text file,
+/// comments skipped.
+pub fn parse_rows(text: &str) -> Vec<Vec<f64>> {
+    data_lines(text)
+        .iter()
+        .map(|l| {
+            l.split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|x| !x.is_empty())
+                .map(|x| x.parse::<f64>().unwrap())
+                .collect()
+        })
+        .collect()
+}

@@ -1,0 +1,1065 @@
+//! nap9, run as a built binary, and the unequal-arm error-term header
+//! through creatmat, naplab and napfld.
+//!
+//! The sensors are simulated independently of the lab model by
+//! `crates/nap-core/tests/common` (full kinematics at each sensor's true
+//! position, the sensor model A1-23..A1-25):
+//!
+//! * ideal sensors, equal and unequal arms, |w| up to 3000 rad/s: nap9 gives
+//!   the true angular and linear accelerations to 1e-9 relative at every
+//!   sample, from ASCII, UDS-1992 and 7-column channels alike;
+//! * sensors with errors: nap9 equals naplab's prediction from the matching
+//!   error-term file to rounding with `--model exact`, and with
+//!   `--model first-order` the residual quarters when the errors halve;
+//! * nap9 -> creatmat/napfld with the matching coefficients recovers the
+//!   true motion;
+//! * a 6-value header with R1 = R2 = R3 gives byte-identical creatmat,
+//!   naplab and napfld output to the 4-value form, and unequal arms reach
+//!   the coefficients in their places.
+
+#[path = "../crates/nap-core/tests/common/mod.rs"]
+mod common;
+
+use common::{sensor_outputs, Rng};
+use nap_core::constants::G;
+use nap_core::{Arms, Coefficients, ErrorTerms, Model, Sensor, SystemMatrices, Vec3, Vec6};
+use nap_io::channels::decimal_time;
+use nap_io::numbers::fmt_f64;
+use nap_io::trace::TraceReader;
+use nap_io::uds::{write_uds, NumForm, UdsFile};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+const NAP9: &str = env!("CARGO_BIN_EXE_nap9");
+const CREATMAT: &str = env!("CARGO_BIN_EXE_creatmat");
+const NAPLAB: &str = env!("CARGO_BIN_EXE_naplab");
+const NAPFLD: &str = env!("CARGO_BIN_EXE_napfld");
+
+const CHANNELS: [&str; 9] = nap_core::nine::CHANNEL_NAMES;
+const EQUAL: [f64; 3] = [1.5; 3];
+const UNEQUAL: [f64; 3] = [1.2, 1.9, 2.4];
+/// Sample interval of the simulated records (s): 101 samples over 10 ms.
+const DT: f64 = 1e-4;
+const SAMPLES: usize = 101;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Runs `bin` in `dir` with `args`, feeding `stdin` on a thread.
+fn run_in(bin: &str, dir: &Path, args: &[&str], stdin: Option<Vec<u8>>) -> Output {
+    let mut child = Command::new(bin)
+        .args(args)
+        .current_dir(dir)
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let feeder = stdin.map(|bytes| {
+        let mut pipe = child.stdin.take().unwrap();
+        std::thread::spawn(move || pipe.write_all(&bytes))
+    });
+    let out = child.wait_with_output().unwrap();
+    if let Some(f) = feeder {
+        f.join().unwrap().unwrap();
+    }
+    out
+}
+
+/// Runs a tool that must succeed.
+fn ok(bin: &str, dir: &Path, args: &[&str]) -> Output {
+    let out = run_in(bin, dir, args, None);
+    assert!(
+        out.status.success(),
+        "{bin} {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Runs a tool that must fail with exit code `code`; returns its stderr.
+fn fails(bin: &str, dir: &Path, args: &[&str], code: i32) -> String {
+    let out = run_in(bin, dir, args, None);
+    assert_eq!(out.status.code(), Some(code), "{bin} {args:?}");
+    assert!(out.stdout.is_empty());
+    String::from_utf8(out.stderr).unwrap()
+}
+
+/// The rows `t ax ay az wdotx wdoty wdotz` of a 7-column file, as a time
+/// and a six-vector in the crate's order (angular first).
+fn read_exp(bytes: &[u8]) -> Vec<(f64, Vec6)> {
+    nap_io::experimental::ExperimentalReader::new(bytes, "nap9 output", 1.0)
+        .collect::<Result<_, _>>()
+        .unwrap()
+}
+
+/// The samples of a trace file (linear in in/s^2).
+fn read_trace(path: &Path) -> Vec<nap_core::TraceSample> {
+    let r = std::io::BufReader::new(fs::File::open(path).unwrap());
+    TraceReader::new(r, "trace")
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap()
+}
+
+/// A smooth rigid-body motion with analytic angular velocity and its exact
+/// derivative (as in nap-core's tests/nine.rs): `w = w0 + c t + (A/W)
+/// sin(W t)`, `wdot = c + A cos(W t)`, `a0 = b + B sin(W2 t + 1)`; no
+/// component passes through zero.
+struct Motion {
+    w0: Vec3,
+}
+
+impl Motion {
+    const C: [f64; 3] = [1.2e4, -0.9e4, 1.5e4];
+    const A: [f64; 3] = [0.8e4, 0.6e4, -1.0e4];
+    const B: [f64; 3] = [3e4, -2e4, 2.5e4];
+    const BB: [f64; 3] = [1e4, 1.5e4, -2e4];
+    const OMEGA: f64 = 600.0;
+    const OMEGA2: f64 = 450.0;
+
+    fn w(&self, t: f64) -> Vec3 {
+        let (c, a) = (Vec3::from(Self::C), Vec3::from(Self::A));
+        self.w0 + c * t + a * ((Self::OMEGA * t).sin() / Self::OMEGA)
+    }
+
+    fn wdot(&self, t: f64) -> Vec3 {
+        Vec3::from(Self::C) + Vec3::from(Self::A) * (Self::OMEGA * t).cos()
+    }
+
+    fn a0(&self, t: f64) -> Vec3 {
+        Vec3::from(Self::B) + Vec3::from(Self::BB) * (Self::OMEGA2 * t + 1.0).sin()
+    }
+
+    fn truth(&self, t: f64) -> Vec6 {
+        let (wd, a0) = (self.wdot(t), self.a0(t));
+        Vec6::new(wd.x, wd.y, wd.z, a0.x, a0.y, a0.z)
+    }
+
+    /// What the nine sensors of `terms` report at the sample times.
+    fn sensors(&self, terms: &ErrorTerms) -> Vec<[f64; 9]> {
+        (0..SAMPLES)
+            .map(|k| {
+                let t = time(k);
+                sensor_outputs(terms, self.a0(t), self.wdot(t), self.w(t))
+            })
+            .collect()
+    }
+}
+
+/// Time of sample `k`, as nap9 forms it from `--dt`.
+fn time(k: usize) -> f64 {
+    decimal_time(k as i64, DT)
+}
+
+fn perfect(arms: [f64; 3]) -> ErrorTerms {
+    let mut t = ErrorTerms::perfect(1.0);
+    t.arms = Arms(arms);
+    (t.stime, t.dtime, t.ftime) = (0.0, DT, time(SAMPLES - 1));
+    t
+}
+
+/// A package with every kind of error on `arms`: biases up to 40 in/s^2,
+/// scale-factor and cross-axis errors up to `eps`, location errors up to
+/// `delta` inches.
+fn faulty(arms: [f64; 3], eps: f64, delta: f64, seed: u64) -> ErrorTerms {
+    let mut t = Rng(seed).error_terms(40.0, eps, delta, arms);
+    (t.stime, t.dtime, t.ftime) = (0.0, DT, time(SAMPLES - 1));
+    t
+}
+
+/// Writes the nine channels as ASCII files `<stem><name>.txt` in `dir`, one
+/// value per line divided by `unit` (so `unit = G` writes g), and returns
+/// nap9's channel arguments.
+fn write_ascii(dir: &Path, stem: &str, q: &[[f64; 9]], unit: f64) -> Vec<String> {
+    let mut args = Vec::new();
+    for (i, name) in CHANNELS.iter().enumerate() {
+        let file = format!("{stem}{name}.txt");
+        let text: String = q.iter().map(|s| fmt_f64(s[i] / unit) + "\n").collect();
+        fs::write(dir.join(&file), text).unwrap();
+        args.push(format!("--{name}"));
+        args.push(file);
+    }
+    args
+}
+
+fn arms_arg(arms: [f64; 3]) -> String {
+    arms.map(fmt_f64).join(",")
+}
+
+/// Runs nap9 in `dir` on `channel_args` plus `extra` and returns its output.
+fn nap9(dir: &Path, channel_args: &[String], extra: &[&str]) -> Vec<(f64, Vec6)> {
+    let mut args: Vec<&str> = channel_args.iter().map(String::as_str).collect();
+    args.extend_from_slice(extra);
+    read_exp(&ok(NAP9, dir, &args).stdout)
+}
+
+/// Largest relative error of `got` against the motion, per component.
+fn worst_relative(got: &[(f64, Vec6)], m: &Motion) -> f64 {
+    assert_eq!(got.len(), SAMPLES);
+    let mut worst: f64 = 0.0;
+    for (k, (t, x)) in got.iter().enumerate() {
+        assert_eq!(*t, time(k));
+        let want = m.truth(*t);
+        for (g, w) in x.iter().zip(want.iter()) {
+            worst = worst.max((g - w).abs() / w.abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn ideal_sensors_through_nap9_give_the_true_motion_to_1e9_whatever_the_angular_velocity() {
+    let dir = tempfile::tempdir().unwrap();
+    for arms in [EQUAL, UNEQUAL] {
+        for w in [0.0, 300.0, 3000.0] {
+            let m = Motion {
+                w0: Vec3::new(0.8, -0.6, 1.0) * w,
+            };
+            let ch = write_ascii(dir.path(), "", &m.sensors(&perfect(arms)), 1.0);
+            let a = arms_arg(arms);
+            let got = nap9(
+                dir.path(),
+                &ch,
+                &["--arms", &a, "--dt", "0.0001", "--linear-units", "in/s2"],
+            );
+            let worst = worst_relative(&got, &m);
+            assert!(worst <= 1e-9, "arms {arms:?}, |w| ~ {w}: {worst:e}");
+        }
+    }
+}
+
+/// The same motion in SI: channels in m/s^2 and arms in mm give the same
+/// rad/s^2 (and linear outputs back in in/s^2).
+#[test]
+fn millimetre_arms_and_si_channels_give_the_same_motion() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = Motion {
+        w0: Vec3::new(200.0, -150.0, 250.0),
+    };
+    let ch = write_ascii(dir.path(), "", &m.sensors(&perfect(UNEQUAL)), 1.0 / 0.0254);
+    let mm = arms_arg(UNEQUAL.map(|r| r * 25.4));
+    let extra = ["--arms", &mm, "--arms-unit", "mm", "--dt", "0.0001"];
+    let got = nap9(
+        dir.path(),
+        &ch,
+        &[&extra[..], &["--linear-units", "m/s2"]].concat(),
+    );
+    assert!(worst_relative(&got, &m) <= 1e-9);
+    // Channels in g (the default unit) likewise.
+    let ch = write_ascii(dir.path(), "g-", &m.sensors(&perfect(UNEQUAL)), G);
+    assert!(worst_relative(&nap9(dir.path(), &ch, &extra), &m) <= 1e-9);
+}
+
+/// A UDS-1992 channel file with `y` (single precision) in `yunits`.
+fn uds(y: &[f64], del: f32, yunits: &str, form: NumForm) -> Vec<u8> {
+    let mut f = UdsFile::default();
+    f.header.filever = "UDS-1992".into();
+    f.header.nchan = 1;
+    f.header.fileform = "Y".into();
+    f.header.numform = form;
+    f.curve.chanform = "Y".into();
+    f.curve.yunits = yunits.into();
+    f.curve.xunits = "SECONDS".into();
+    f.curve.nfp = 0;
+    f.curve.nlp = y.len() as i32 - 1;
+    f.curve.del = del;
+    f.curve.sclfac = 1.0;
+    f.y = y.to_vec();
+    write_uds(&f).unwrap()
+}
+
+/// The data lines of a 7-column output (its provenance comment names the
+/// files and their kinds, so it differs).
+fn data_lines(out: &Output) -> Vec<String> {
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(str::to_string)
+        .collect()
+}
+
+/// ASCII, UDS-1992 (IEEE, SUN and VAX) and 7-column channels holding the
+/// same numbers give byte-identical data, also with all three origin
+/// channels taken from one 7-column stream on stdin.
+#[test]
+fn ascii_uds_and_seven_column_channels_give_identical_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let m = Motion {
+        w0: Vec3::new(100.0, 80.0, -60.0),
+    };
+    // Values exact in single precision, in/s^2, so every form holds them.
+    let q: Vec<[f64; 9]> = m
+        .sensors(&faulty(UNEQUAL, 0.03, 0.05, 5))
+        .iter()
+        .map(|s| s.map(|v| v as f32 as f64))
+        .collect();
+    let a = arms_arg(UNEQUAL);
+    let mut ascii = write_ascii(d, "", &q, 1.0);
+    ascii.extend(["--linear-units", "in/s2", "--dt", "0.0001"].map(String::from));
+    let mut args = vec!["--arms".to_string(), a.clone()];
+    args.extend(ascii);
+    let base = ok(
+        NAP9,
+        d,
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    let base_lines = data_lines(&base);
+    assert_eq!(base_lines.len(), SAMPLES);
+
+    for (form, ext) in [
+        (NumForm::Ieee, "ieee"),
+        (NumForm::Sun, "sun"),
+        (NumForm::Vax, "vax"),
+    ] {
+        let mut args = vec!["--arms".to_string(), a.clone()];
+        for (i, name) in CHANNELS.iter().enumerate() {
+            let y: Vec<f64> = q.iter().map(|s| s[i]).collect();
+            // Mixed units on purpose: YUNITS decides, not --linear-units.
+            let file = format!("{name}.{ext}.uds");
+            let bytes = if i % 2 == 0 {
+                uds(&y, 1e-4, "IN/SEC**2", form)
+            } else {
+                let g: Vec<f64> = y.iter().map(|v| v / G).collect();
+                uds(&g, 1e-4, "G'S", form)
+            };
+            fs::write(d.join(&file), bytes).unwrap();
+            args.extend([format!("--{name}"), file]);
+        }
+        let out = ok(
+            NAP9,
+            d,
+            &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        );
+        // The G'S channels went through single precision after division by
+        // g, so they agree to single precision only.
+        let (got, want) = (read_exp(&out.stdout), read_exp(&base.stdout));
+        assert_eq!(got.len(), want.len());
+        for ((t1, x1), (t2, x2)) in got.iter().zip(&want) {
+            assert_eq!(t1, t2, "{ext}");
+            assert!((x1 - x2).amax() <= 1e-6 * x2.amax(), "{ext}: {x1} vs {x2}");
+        }
+    }
+
+    // All in/s^2 UDS: byte-identical data lines.
+    let mut args = vec!["--arms".to_string(), a.clone()];
+    for (i, name) in CHANNELS.iter().enumerate() {
+        let y: Vec<f64> = q.iter().map(|s| s[i]).collect();
+        let file = format!("{name}.uds");
+        fs::write(d.join(&file), uds(&y, 1e-4, "IN/SEC**2", NumForm::Ieee)).unwrap();
+        args.extend([format!("--{name}"), file]);
+    }
+    let out = ok(
+        NAP9,
+        d,
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    assert_eq!(data_lines(&out), base_lines);
+
+    // 7-column files: origin sensors in ax ay az of one file, location 1 in
+    // ay az of another, and so on (the unused columns hold junk).
+    let table = |cols: [Option<usize>; 3]| -> Vec<u8> {
+        let mut s = String::from("# t ax ay az wdotx wdoty wdotz\n");
+        for (k, row) in q.iter().enumerate() {
+            let v = cols.map(|c| c.map_or(-7.5, |i| row[i]));
+            s += &format!(
+                "{} {} {} {} 1 2 3\n",
+                fmt_f64(time(k)),
+                fmt_f64(v[0]),
+                fmt_f64(v[1]),
+                fmt_f64(v[2])
+            );
+        }
+        s.into_bytes()
+    };
+    let r = |s: Sensor| Some(s.row());
+    fs::write(
+        d.join("loc1.dat"),
+        table([None, r(Sensor::X2), r(Sensor::X3)]),
+    )
+    .unwrap();
+    fs::write(
+        d.join("loc2.dat"),
+        table([r(Sensor::Y1), None, r(Sensor::Y3)]),
+    )
+    .unwrap();
+    fs::write(
+        d.join("loc3.dat"),
+        table([r(Sensor::Z1), r(Sensor::Z2), None]),
+    )
+    .unwrap();
+    let origin = table([r(Sensor::O1), r(Sensor::O2), r(Sensor::O3)]);
+    let args = [
+        "--a0x",
+        "-:ax",
+        "--a0y",
+        "-:ay",
+        "--a0z",
+        "-:az",
+        "--a1y",
+        "loc1.dat:ay",
+        "--a1z",
+        "loc1.dat:az",
+        "--a2x",
+        "loc2.dat:ax",
+        "--a2z",
+        "loc2.dat:az",
+        "--a3x",
+        "loc3.dat:ax",
+        "--a3y",
+        "loc3.dat:ay",
+        "--arms",
+        &a,
+    ];
+    let out = run_in(NAP9, d, &args, Some(origin.clone()));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(data_lines(&out), base_lines);
+
+    // Mixed: 7-column origin, UDS location 1, ASCII the rest (their time
+    // base comes from the others, no --dt).
+    fs::write(d.join("origin.dat"), &origin).unwrap();
+    let args = [
+        "--a0x",
+        "origin.dat:ax",
+        "--a0y",
+        "origin.dat:ay",
+        "--a0z",
+        "origin.dat:az",
+        "--a1y",
+        "a1y.uds",
+        "--a1z",
+        "a1z.uds",
+        "--a2x",
+        "a2x.txt",
+        "--a2z",
+        "a2z.txt",
+        "--a3x",
+        "a3x.txt",
+        "--a3y",
+        "a3y.txt",
+        "--arms",
+        &a,
+        "--linear-units",
+        "in/s2",
+    ];
+    assert_eq!(data_lines(&ok(NAP9, d, &args)), base_lines);
+}
+
+/// naplab's trace: per sample the angular velocity it integrated, the true
+/// accelerations and what the package reports.
+fn naplab(dir: &Path, errfile: &str, model: &str) -> Vec<nap_core::TraceSample> {
+    let out = format!("lab-{model}.csv");
+    ok(
+        NAPLAB,
+        dir,
+        &[
+            "--errors",
+            errfile,
+            "--model",
+            model,
+            "--omega0",
+            "300,-200,250",
+            "--wdot-x",
+            "halfsine:20000,0.01",
+            "--wdot-y",
+            "sine:8000,70,0.3",
+            "--wdot-z",
+            "const:-6000",
+            "--acc-x",
+            "halfsine:100,0.01",
+            "--acc-y",
+            "const:-20",
+            "--acc-z",
+            "sine:50,120",
+            "--start",
+            "0",
+            "--end",
+            "0.01",
+            "--dt",
+            "0.0001",
+            "-o",
+            &out,
+        ],
+    );
+    read_trace(&dir.join(out))
+}
+
+/// Largest |nap9 - naplab| over a lab run (angular rad/s^2, linear in/s^2),
+/// the nine sensors simulated from naplab's own angular velocity and true
+/// accelerations.
+fn nap9_against_naplab(dir: &Path, terms: &ErrorTerms, model: &str) -> (f64, f64) {
+    let mut f = Vec::new();
+    nap_io::erterm::write_error_terms(&mut f, terms, &["nap9 test"]).unwrap();
+    fs::write(dir.join("package.dat"), f).unwrap();
+    let lab = naplab(dir, "package.dat", model);
+    let q: Vec<[f64; 9]> = lab
+        .iter()
+        .map(|s| {
+            let wdot = s.truth.fixed_rows::<3>(0).into_owned();
+            let a0 = s.truth.fixed_rows::<3>(3).into_owned();
+            sensor_outputs(terms, a0, wdot, s.w)
+        })
+        .collect();
+    let ch = write_ascii(dir, "lab-", &q, 1.0);
+    let a = arms_arg(terms.arms.0);
+    let got = nap9(
+        dir,
+        &ch,
+        &["--arms", &a, "--dt", "0.0001", "--linear-units", "in/s2"],
+    );
+    assert_eq!(got.len(), lab.len());
+    let (mut ang, mut lin): (f64, f64) = (0.0, 0.0);
+    for ((t, x), s) in got.iter().zip(&lab) {
+        assert!((t - s.time).abs() < 1e-12);
+        let d = x - s.measured;
+        ang = ang.max(d.fixed_rows::<3>(0).amax());
+        lin = lin.max(d.fixed_rows::<3>(3).amax());
+    }
+    (ang, lin)
+}
+
+/// Through the binaries: with `--model exact` naplab predicts nap9's output
+/// from the matching error-term file to rounding (angular velocity about
+/// 300 rad/s, 6-value header for the unequal arms).
+#[test]
+fn nap9_equals_naplab_exact_prediction_to_rounding() {
+    let dir = tempfile::tempdir().unwrap();
+    for arms in [EQUAL, UNEQUAL] {
+        let t = faulty(arms, 0.05, 0.025, 11);
+        let (ang, lin) = nap9_against_naplab(dir.path(), &t, "exact");
+        eprintln!("naplab --model exact, arms {arms:?}: |nap9 - naplab| angular {ang:.1e} rad/s^2, linear {lin:.1e} in/s^2");
+        // Sensor values are up to ~1e5 in/s^2 here; rounding ~1e-11.
+        assert!(ang < 1e-8 && lin < 1e-8, "{ang:e} {lin:e}");
+    }
+}
+
+/// Through the binaries: with `--model first-order` (Figure 2-2's angular
+/// model) the residual is the neglected location x sensitivity products,
+/// so halving every error quarters it.
+#[test]
+fn nap9_against_naplab_first_order_residual_falls_as_the_square_of_the_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = faulty(UNEQUAL, 1.0, 1.0, 23);
+    let mut prev: Option<f64> = None;
+    for l in [0.04, 0.02, 0.01] {
+        let mut t = base.clone();
+        for row in t.rows.iter_mut() {
+            row[0] = 0.0;
+            row[1..].iter_mut().for_each(|v| *v *= l);
+        }
+        let (ang, lin) = nap9_against_naplab(dir.path(), &t, "first-order");
+        assert!(lin < 1e-8, "{lin:e}");
+        if let Some(p) = prev {
+            let ratio = p / ang;
+            eprintln!(
+                "naplab --model first-order, errors x {l}: residual {ang:.4e} rad/s^2, \
+                 ratio 4 {:+.1e}",
+                ratio - 4.0
+            );
+            assert!((ratio - 4.0).abs() < 1e-6, "ratio {ratio}");
+        }
+        prev = Some(ang);
+    }
+}
+
+/// Writes `terms` as an error-term file and makes its coefficient file with
+/// creatmat; returns the coefficient file's name.
+fn coefficients(dir: &Path, terms: &ErrorTerms, name: &str) -> String {
+    let mut f = Vec::new();
+    nap_io::erterm::write_error_terms(&mut f, terms, &["nap9 test package"]).unwrap();
+    fs::write(dir.join(name), f).unwrap();
+    let coef = format!("{name}.coef");
+    ok(CREATMAT, dir, &[name, "-o", &coef]);
+    coef
+}
+
+/// nap9 -> napfld with the coefficients of the matching error-term file
+/// recovers the true motion (angular and linear accelerations, and the
+/// angular velocity napfld integrates), where nap9 alone is off by the
+/// package's errors.
+#[test]
+fn nap9_then_napfld_with_matching_coefficients_recovers_the_true_motion() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (arms, w) in [(EQUAL, 300.0), (UNEQUAL, 300.0), (UNEQUAL, 1000.0)] {
+        let m = Motion {
+            w0: Vec3::new(0.8, -0.6, 1.0) * w,
+        };
+        let terms = faulty(arms, 0.05, 0.025, 31);
+        let ch = write_ascii(d, "", &m.sensors(&terms), 1.0);
+        let a = arms_arg(arms);
+        let mut args: Vec<&str> = ch.iter().map(String::as_str).collect();
+        args.extend([
+            "--arms",
+            &a,
+            "--dt",
+            "0.0001",
+            "--linear-units",
+            "in/s2",
+            "-o",
+            "nap9.dat",
+        ]);
+        ok(NAP9, d, &args);
+        let raw = worst_relative(&read_exp(&fs::read(d.join("nap9.dat")).unwrap()), &m);
+
+        let coef = coefficients(d, &terms, "package.dat");
+        let w0 =
+            m.w0.iter()
+                .map(|v| fmt_f64(*v))
+                .collect::<Vec<_>>()
+                .join(",");
+        ok(
+            NAPFLD,
+            d,
+            &[
+                "--coef", &coef, "--input", "nap9.dat", "--omega0", &w0, "-o", "fld.csv",
+            ],
+        );
+        let fld = read_trace(&d.join("fld.csv"));
+        assert_eq!(fld.len(), SAMPLES);
+        let (mut acc, mut vel): (f64, f64) = (0.0, 0.0);
+        for s in &fld {
+            let want = m.truth(s.time);
+            for (g, w) in s.truth.iter().zip(want.iter()) {
+                acc = acc.max((g - w).abs() / w.abs());
+            }
+            vel = vel.max((s.w - m.w(s.time)).amax() / m.w(s.time).amax());
+        }
+        eprintln!(
+            "arms {arms:?}, |w| ~ {w}: nap9 alone {raw:.1e}, after napfld {acc:.1e} (relative); \
+             angular velocity {vel:.1e}"
+        );
+        assert!(raw > 1e-3, "the package's errors must show: {raw:e}");
+        assert!(acc < 1e-6, "corrected {acc:e}");
+        assert!(vel < 1e-7, "angular velocity {vel:e}");
+    }
+}
+
+/// An error-term file's text with its header line replaced by `header`.
+fn with_header(text: &str, header: &str) -> String {
+    let mut done = false;
+    text.lines()
+        .map(|l| {
+            let t = l.trim();
+            if !done && !t.is_empty() && !t.starts_with(['*', '#']) {
+                done = true;
+                format!("{header}\n")
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect()
+}
+
+/// Every shipped Appendix E matrix: its 4-value header `STIME, DTIME,
+/// FTIME, R` rewritten as `STIME, DTIME, FTIME, R, R, R` gives a
+/// byte-identical creatmat coefficient file (every model), naplab trace and
+/// napfld trace.
+#[test]
+fn six_value_header_with_equal_arms_gives_byte_identical_creatmat_naplab_and_napfld_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let (four, six) = (dir.path().join("four"), dir.path().join("six"));
+    fs::create_dir(&four).unwrap();
+    fs::create_dir(&six).unwrap();
+    let mut files: Vec<PathBuf> = fs::read_dir(root().join("testdata/erterm"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "DAT"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 19);
+    for path in files {
+        let text = fs::read_to_string(&path).unwrap();
+        let terms = nap_io::read_error_terms(text.as_bytes(), "e").unwrap();
+        assert!(terms.arms.is_equal());
+        let h = [terms.stime, terms.dtime, terms.ftime, terms.arms.of(1)].map(fmt_f64);
+        let r = &h[3];
+        fs::write(four.join("E.DAT"), with_header(&text, &h.join(", "))).unwrap();
+        fs::write(
+            six.join("E.DAT"),
+            with_header(&text, &format!("{}, {r}, {r}", h.join(", "))),
+        )
+        .unwrap();
+        let mut outputs: Vec<Vec<u8>> = Vec::new();
+        for dir in [&four, &six] {
+            let mut got = Vec::new();
+            for model in ["exact", "first-order", "report"] {
+                got.push(ok(CREATMAT, dir, &["E.DAT", "--model", model]).stdout);
+            }
+            ok(CREATMAT, dir, &["E.DAT", "-o", "E.coef"]);
+            let pulses = [
+                "--wdot-x",
+                "halfsine:20000,0.1",
+                "--wdot-y",
+                "halfsine:10000,0.1",
+                "--acc-z",
+                "halfsine:50,0.1",
+                "--omega0",
+                "10,-20,30",
+            ];
+            let lab = ok(
+                NAPLAB,
+                dir,
+                &[&["--errors", "E.DAT", "-o", "lab.csv"], &pulses[..]].concat(),
+            );
+            got.push(lab.stdout);
+            got.push(fs::read(dir.join("lab.csv")).unwrap());
+            let fld = ok(NAPFLD, dir, &["--coef", "E.coef", "--input", "lab.csv"]);
+            got.push(fld.stdout);
+            outputs.push(got.concat());
+        }
+        assert!(outputs[0].len() > 10_000);
+        assert!(outputs[0] == outputs[1], "{}", path.display());
+    }
+}
+
+/// Unequal arms in a 6-value header reach the coefficients in their places:
+/// creatmat's file is bit-for-bit the coefficients of the error terms on
+/// those arms, and no permutation of the arms gives the same file.
+#[test]
+fn unequal_arms_in_the_header_reach_each_coefficient_in_its_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let terms = faulty(UNEQUAL, 0.05, 0.025, 41);
+    let coef = coefficients(dir.path(), &terms, "vrtc.dat");
+    let text = fs::read_to_string(dir.path().join("vrtc.dat")).unwrap();
+    assert!(
+        text.lines()
+            .any(|l| l == "0.0, 0.0001, 0.01, 1.2, 1.9, 2.4"),
+        "{text}"
+    );
+    let read = |name: &str| {
+        let bytes = fs::read(dir.path().join(name)).unwrap();
+        nap_io::read_coefficients(&bytes[..], name).unwrap()
+    };
+    let got = read(&coef);
+    let want =
+        SystemMatrices::from_coefficients(&Coefficients::from_error_terms(&terms, Model::Exact));
+    assert_eq!(got, want);
+    for perm in [[1.9, 1.2, 2.4], [1.2, 2.4, 1.9], [2.4, 1.9, 1.2]] {
+        let mut t = terms.clone();
+        t.arms = Arms(perm);
+        let other = read(&coefficients(dir.path(), &t, "perm.dat"));
+        assert_ne!(other.a_plus_i, got.a_plus_i, "{perm:?}");
+        assert_ne!(other.b, got.b, "{perm:?}");
+        assert_ne!(other.bi, got.bi, "{perm:?}");
+    }
+}
+
+/// The nine channel arguments for files `<name>.txt` in a directory.
+fn plain_args() -> Vec<String> {
+    CHANNELS
+        .iter()
+        .flat_map(|n| [format!("--{n}"), format!("{n}.txt")])
+        .collect()
+}
+
+/// Nine small ASCII channels (in g) of an ideal package in `dir`.
+fn small_channels(dir: &Path, n: usize) {
+    for (i, name) in CHANNELS.iter().enumerate() {
+        let text: String = (0..n)
+            .map(|k| format!("{}\n", (i + k) as f64 * 0.5))
+            .collect();
+        fs::write(dir.join(format!("{name}.txt")), text).unwrap();
+    }
+}
+
+#[test]
+fn every_channel_is_required_and_the_message_names_the_missing_one() {
+    let dir = tempfile::tempdir().unwrap();
+    small_channels(dir.path(), 3);
+    let mut args = plain_args();
+    args.drain(14..16); // --a3x
+    args.extend(["--arms", "1.5", "--dt", "0.001"].map(String::from));
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let err = fails(NAP9, dir.path(), &a, 2);
+    assert!(err.contains("--a3x <FILE[:COL]>"), "{err}");
+}
+
+/// Runs nap9 on the small channels with `extra`; returns its stderr (it
+/// must fail with exit 1 and leave no output file).
+fn nap9_error(dir: &Path, extra: &[&str]) -> String {
+    let mut args = plain_args();
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args.extend(["-o", "out.dat"].map(String::from));
+    let a: Vec<&str> = args.iter().map(String::as_str).collect();
+    let err = fails(NAP9, dir, &a, 1);
+    assert!(
+        !dir.join("out.dat").exists(),
+        "a failed run left its output"
+    );
+    let leftovers: Vec<_> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with(".nap-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    err
+}
+
+#[test]
+fn bad_input_is_an_error_naming_the_channel_and_leaves_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    small_channels(d, 3);
+    // Arms.
+    let e = fails(
+        NAP9,
+        d,
+        &[
+            &plain_args().iter().map(String::as_str).collect::<Vec<_>>()[..],
+            &["--arms", "1,2"],
+        ]
+        .concat(),
+        2,
+    );
+    assert!(e.contains("expected R or R1,R2,R3, found 2 numbers"), "{e}");
+    let e = fails(
+        NAP9,
+        d,
+        &[
+            &plain_args().iter().map(String::as_str).collect::<Vec<_>>()[..],
+            &["--arms", "1.5,0,2"],
+        ]
+        .concat(),
+        2,
+    );
+    assert!(e.contains("'0' is not a finite number > 0"), "{e}");
+    // No time base.
+    let e = nap9_error(d, &["--arms", "1.5"]);
+    assert_eq!(
+        e,
+        "nap9: no sample interval: ASCII channels carry none; give --dt\n"
+    );
+    // A word in a channel.
+    fs::write(d.join("a2z.txt"), "1\n2\nthree\n").unwrap();
+    let e = nap9_error(d, &["--arms", "1.5", "--dt", "0.001"]);
+    assert_eq!(
+        e,
+        "nap9: --a2z: a2z.txt:3: field 1: expected a number, found \"three\"\n"
+    );
+    // Lengths.
+    fs::write(d.join("a2z.txt"), "1\n2\n").unwrap();
+    let e = nap9_error(d, &["--arms", "1.5", "--dt", "0.001"]);
+    assert!(
+        e.contains("the channels differ in length") && e.contains("--a2z (a2z.txt): 2"),
+        "{e}"
+    );
+    // ... unless --samples.
+    let mut args = plain_args();
+    args.extend(["--arms", "1.5", "--dt", "0.001", "--samples", "2"].map(String::from));
+    let out = ok(
+        NAP9,
+        d,
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    assert_eq!(data_lines(&out).len(), 2);
+    // A 7-column file without a column, and an angular column.
+    fs::write(
+        d.join("a2z.txt"),
+        "0 1 2 3 4 5 6\n0.001 1 2 3 4 5 6\n0.002 1 2 3 4 5 6\n",
+    )
+    .unwrap();
+    let e = nap9_error(d, &["--arms", "1.5", "--dt", "0.001"]);
+    assert!(
+        e.contains("--a2z: a2z.txt looks like a 7-column file") && e.contains("give a2z.txt:ax"),
+        "{e}"
+    );
+    let mut args = plain_args();
+    args[13] = "a2z.txt:wdotx".into();
+    args.extend(["--arms", "1.5", "--dt", "0.001"].map(String::from));
+    let e = fails(
+        NAP9,
+        d,
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        1,
+    );
+    assert!(
+        e.contains("an accelerometer channel is a linear acceleration"),
+        "{e}"
+    );
+    // A 7-column time column that disagrees with --dt.
+    args[13] = "a2z.txt:az".into();
+    let pos = args.iter().position(|a| a == "0.001").unwrap();
+    args[pos] = "0.002".into();
+    let e = fails(
+        NAP9,
+        d,
+        &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        1,
+    );
+    assert!(
+        e.contains("--a2z: a2z.txt:az: the time column steps 0.001 s, but --dt is 0.002 s"),
+        "{e}"
+    );
+    // Two 7-column channels whose time columns differ (the ASCII channels
+    // take their interval from them: no --dt).
+    fs::write(
+        d.join("t1.dat"),
+        "0 1 2 3 4 5 6\n0.001 1 2 3 4 5 6\n0.002 1 2 3 4 5 6\n",
+    )
+    .unwrap();
+    fs::write(
+        d.join("t2.dat"),
+        "0 1 2 3 4 5 6\n0.001 1 2 3 4 5 6\n0.0025 1 2 3 4 5 6\n",
+    )
+    .unwrap();
+    let mut two = plain_args();
+    two[1] = "t1.dat:ax".into();
+    two[3] = "t2.dat:ay".into();
+    two[13] = "a2z.txt:az".into();
+    two.extend(["--arms", "1.5"].map(String::from));
+    let e = fails(
+        NAP9,
+        d,
+        &two.iter().map(String::as_str).collect::<Vec<_>>(),
+        1,
+    );
+    assert_eq!(
+        e,
+        "nap9: --a0y and --a0x have different time columns: t2.dat:ay: sample 2 at 0.0025 s, \
+         t1.dat:ax: at 0.002 s\n"
+    );
+    two[3] = "t1.dat:ay".into();
+    assert_eq!(
+        data_lines(&ok(
+            NAP9,
+            d,
+            &two.iter().map(String::as_str).collect::<Vec<_>>()
+        ))
+        .len(),
+        3
+    );
+    // A UDS channel whose DEL disagrees with --dt.
+    fs::write(
+        d.join("a2z.txt"),
+        uds(&[1.0, 2.0, 3.0], 1e-4, "G'S", NumForm::Ieee),
+    )
+    .unwrap();
+    let e = nap9_error(d, &["--arms", "1.5", "--dt", "0.001"]);
+    assert!(
+        e.contains("--dt 0.001 s disagrees with --a2z: a2z.txt: DEL 0.0001 s"),
+        "{e}"
+    );
+    // A missing file.
+    fs::remove_file(d.join("a2z.txt")).unwrap();
+    let e = nap9_error(d, &["--arms", "1.5", "--dt", "0.001"]);
+    assert!(e.starts_with("nap9: --a2z: cannot read a2z.txt: "), "{e}");
+}
+
+// ---------------------------------------------------------------------------
+// The shipped example data (testdata/nap9) and the --help example.
+
+/// The package of testdata/nap9: unequal arms, report-sized errors.
+fn shipped_package() -> ErrorTerms {
+    faulty(UNEQUAL, 0.03, 0.025, 2024)
+}
+
+/// The motion of testdata/nap9: the --help example's --omega0 40,-30,50.
+fn shipped_motion() -> Motion {
+    Motion {
+        w0: Vec3::new(40.0, -30.0, 50.0),
+    }
+}
+
+/// testdata/nap9's generated files, by name: the nine channels (in g, one
+/// value per line), the package's error-term file and the true motion.
+fn shipped_files() -> Vec<(String, Vec<u8>)> {
+    let m = shipped_motion();
+    let terms = shipped_package();
+    let q = m.sensors(&terms);
+    let mut files = Vec::new();
+    for (i, name) in CHANNELS.iter().enumerate() {
+        let text: String = q.iter().map(|s| fmt_f64(s[i] / G) + "\n").collect();
+        files.push((format!("{name}.txt"), text.into_bytes()));
+    }
+    let mut e = Vec::new();
+    let note = "package of testdata/nap9 (tests/nap9.rs, shipped_package): arms 1.2, 1.9, 2.4 in";
+    nap_io::erterm::write_error_terms(&mut e, &terms, &[note]).unwrap();
+    files.push(("package.dat".into(), e));
+    let mut t = Vec::new();
+    let mut w = nap_io::ExperimentalWriter::new(&mut t);
+    w.comment("true motion of testdata/nap9 (tests/nap9.rs, shipped_motion)")
+        .unwrap();
+    for k in 0..SAMPLES {
+        w.write(time(k), &m.truth(time(k))).unwrap();
+    }
+    w.finish().unwrap();
+    files.push(("truth.dat".into(), t));
+    files
+}
+
+/// testdata/nap9 is what the generator writes (set NAP9_REGENERATE=1 to
+/// rewrite it).
+#[test]
+fn shipped_testdata_is_what_the_generator_writes() {
+    let dir = root().join("testdata/nap9");
+    for (name, bytes) in shipped_files() {
+        let path = dir.join(&name);
+        if std::env::var_os("NAP9_REGENERATE").is_some() {
+            fs::write(&path, &bytes).unwrap();
+        }
+        assert!(
+            fs::read(&path).unwrap() == bytes,
+            "{} differs from the generator",
+            path.display()
+        );
+    }
+}
+
+/// The commands of the --help example, run in a scratch directory holding a
+/// copy of testdata/nap9: nap9 -> creatmat -> napfld recovers the true
+/// motion of testdata/nap9/truth.dat.
+#[test]
+fn help_example_runs_on_the_shipped_data_and_recovers_the_truth() {
+    let help = String::from_utf8(ok(NAP9, root(), &["--help"]).stdout).unwrap();
+    let example: Vec<&str> = help
+        .split_once("Example")
+        .unwrap()
+        .1
+        .lines()
+        .skip(1)
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    assert_eq!(example.len(), 3, "{help}");
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("testdata/nap9");
+    fs::create_dir_all(&data).unwrap();
+    for (name, _) in shipped_files() {
+        fs::copy(root().join("testdata/nap9").join(&name), data.join(&name)).unwrap();
+    }
+    for line in &example {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let bin = match words[0] {
+            "nap9" => NAP9,
+            "creatmat" => CREATMAT,
+            "napfld" => NAPFLD,
+            other => panic!("unexpected command {other}"),
+        };
+        ok(bin, dir.path(), &words[1..]);
+    }
+    let truth = read_exp(&fs::read(data.join("truth.dat")).unwrap());
+    let fld = read_trace(&dir.path().join("corrected.csv"));
+    assert_eq!(fld.len(), truth.len());
+    for (s, (t, x)) in fld.iter().zip(&truth) {
+        // napfld's grid is start + k dt, so 3e-4 may be 0.00030000000000000003.
+        assert!((s.time - t).abs() <= 1e-12, "{} vs {t}", s.time);
+        assert!(
+            (s.truth - x).amax() <= 1e-6 * x.amax(),
+            "t {t}: {} vs {x}",
+            s.truth
+        );
+    }
+}

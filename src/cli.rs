@@ -221,3 +221,29 @@ where
         other => anyhow::anyhow!("{name}: {other}"),
     }
 }
+
+/// Unit of ASCII linear channels (expfile's and nap9's `--linear-units`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LinearUnits {
+    /// g, x 386.089 (EXPERFILE's GC).
+    #[value(name = "g")]
+    G,
+    /// in/s^2, as they are.
+    #[value(name = "in/s2")]
+    InS2,
+    /// m/s^2, / 0.0254.
+    #[value(name = "m/s2")]
+    MS2,
+}
+
+impl LinearUnits {
+    /// The channel unit it names.
+    pub fn unit(self) -> nap_io::channels::Unit {
+        use nap_io::channels::Unit;
+        match self {
+            LinearUnits::G => Unit::G,
+            LinearUnits::InS2 => Unit::IN_S2,
+            LinearUnits::MS2 => Unit::M_S2,
+        }
+    }
+}

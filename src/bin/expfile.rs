@@ -3,8 +3,8 @@
 //! `nap_io::channels`; this is glue.
 
 use anyhow::{Context, Result};
-use clap::{CommandFactory, Parser, ValueEnum};
-use nap::cli::{main_with, parse_finite, parse_step};
+use clap::{CommandFactory, Parser};
+use nap::cli::{main_with, parse_finite, parse_step, LinearUnits};
 use nap_core::Vec6;
 use nap_io::channels::{read_channel_path, time_base, Channel, Quantity, TimeBase, Unit};
 use nap_io::experimental::ExperimentalWriter;
@@ -93,30 +93,6 @@ struct Args {
     /// Output file (default stdout; `-` is stdout).
     #[arg(short, long, value_name = "FILE")]
     output: Option<String>,
-}
-
-/// Unit of the ASCII linear channels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum LinearUnits {
-    /// g, x 386.089 (EXPERFILE's GC).
-    #[value(name = "g")]
-    G,
-    /// in/s^2, as they are.
-    #[value(name = "in/s2")]
-    InS2,
-    /// m/s^2, / 0.0254.
-    #[value(name = "m/s2")]
-    MS2,
-}
-
-impl LinearUnits {
-    fn unit(self) -> Unit {
-        match self {
-            LinearUnits::G => Unit::G,
-            LinearUnits::InS2 => Unit::IN_S2,
-            LinearUnits::MS2 => Unit::M_S2,
-        }
-    }
 }
 
 /// The six channel flags in the crate's six-vector order (angular first).

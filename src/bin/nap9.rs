@@ -5,10 +5,10 @@
 
 use anyhow::{bail, Context, Result};
 use clap::{Parser, ValueEnum};
-use nap::cli::{main_with, parse_step};
+use nap::cli::{main_with, parse_step, LinearUnits};
 use nap_core::nine::{Nine, CHANNEL_NAMES};
 use nap_core::{Arms, Vec6};
-use nap_io::channels::{read_channel, time_base, Channel, Quantity, TimeBase, Unit, DT_TOLERANCE};
+use nap_io::channels::{read_channel, time_base, Channel, Quantity, TimeBase, DT_TOLERANCE};
 use nap_io::experimental::{ExperimentalReader, ExperimentalWriter, EXPERIMENTAL_NAMES};
 use nap_io::numbers::{fmt_f64, is_comment_or_blank, tokens};
 use nap_io::output::{display_name, read_input, Output};
@@ -103,9 +103,6 @@ struct Args {
     output: Option<String>,
 }
 
-/// Millimetres per inch (exact), for `--arms-unit mm`.
-const MM_PER_IN: f64 = 25.4;
-
 /// Tolerance, in sample intervals, within which two time columns (or a
 /// time column and a UDS time base) count as the same instant: far below
 /// any sample spacing, far above decimal rounding.
@@ -118,30 +115,6 @@ enum ArmsUnit {
     In,
     /// Millimetres.
     Mm,
-}
-
-/// Unit of the ASCII channels (as expfile's --linear-units).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum LinearUnits {
-    /// g, x 386.089 (the report's GC).
-    #[value(name = "g")]
-    G,
-    /// in/s^2, as they are.
-    #[value(name = "in/s2")]
-    InS2,
-    /// m/s^2, / 0.0254.
-    #[value(name = "m/s2")]
-    MS2,
-}
-
-impl LinearUnits {
-    fn unit(self) -> Unit {
-        match self {
-            LinearUnits::G => Unit::G,
-            LinearUnits::InS2 => Unit::IN_S2,
-            LinearUnits::MS2 => Unit::M_S2,
-        }
-    }
 }
 
 /// Parses `R` or `R1,R2,R3` (finite, > 0).
@@ -376,7 +349,7 @@ fn provenance(args: &Args, arms: &Arms, read: &[Loaded], times: &[f64]) -> Strin
 fn run(args: Args) -> Result<()> {
     let arms = match args.arms_unit {
         ArmsUnit::In => args.arms,
-        ArmsUnit::Mm => Arms(args.arms.0.map(|r| r / MM_PER_IN)),
+        ArmsUnit::Mm => Arms(args.arms.0.map(|r| r / nap_core::constants::MM_PER_IN)),
     };
     let nine = Nine::new(arms)?;
     let labels = labels();

@@ -17,3 +17,6 @@ pub const END_SLACK: f64 = 1e-3;
 /// Relative slack, in sample intervals, allowed when a requested time lies
 /// just outside the sampled record (rounding of t = start + n*dt).
 pub const RECORD_SLACK: f64 = 1e-6;
+
+/// Millimetres per inch (exact, by the 1959 definition of the inch).
+pub const MM_PER_IN: f64 = 25.4;

@@ -1,10 +1,10 @@
 //! creatmat through the built binary: the shipped matrices, stdin, and
 //! malformed files.
 
-mod support;
+mod common;
 
+use common::{assert_fails, testdata, Dir};
 use nap_core::Mat6;
-use support::{assert_fails, stdout, testdata, Dir};
 
 const ALL: [&str; 19] = [
     "ERTERM000",
@@ -37,9 +37,9 @@ fn every_shipped_matrix_gives_a_finite_well_conditioned_system() {
     let d = Dir::new();
     for m in ALL {
         let f = testdata(&format!("erterm/{m}.DAT"));
-        let o = d.run("creatmat", &[&f], None);
-        assert!(o.status.success(), "{m}: {}", support::stderr(&o));
-        let sys = read_coef(&stdout(&o));
+        let o = d.run("creatmat", &[&f]);
+        assert!((o.code == 0), "{m}: {}", o.stderr.clone());
+        let sys = read_coef(o.out());
         let field = sys.field().unwrap();
         assert!(field.condition < 10.0, "{m}: condition {}", field.condition);
         assert!(sys
@@ -55,8 +55,8 @@ fn every_shipped_matrix_gives_a_finite_well_conditioned_system() {
 #[test]
 fn erterm000_is_the_identity() {
     let d = Dir::new();
-    let o = d.run("creatmat", &[&testdata("erterm/ERTERM000.DAT")], None);
-    let sys = read_coef(&stdout(&o));
+    let o = d.run("creatmat", &[&testdata("erterm/ERTERM000.DAT")]);
+    let sys = read_coef(o.out());
     assert_eq!(sys.a_plus_i, Mat6::identity());
     assert_eq!(sys.b, Mat6::zeros());
     assert_eq!(sys.bi, nap_core::Vec6::zeros());
@@ -66,10 +66,10 @@ fn erterm000_is_the_identity() {
 fn stdin_and_output_file_give_the_same_bytes_as_stdout() {
     let d = Dir::new();
     let f = testdata("erterm/ERTERM004.DAT");
-    let direct = stdout(&d.run("creatmat", &[&f], None));
+    let direct = (d.run("creatmat", &[&f])).out().to_string();
     let text = std::fs::read(&f).unwrap();
-    let piped = d.run("creatmat", &["-"], Some(&text));
-    assert!(piped.status.success());
+    let piped = d.run_stdin("creatmat", &["-"], Some(&text));
+    assert!((piped.code == 0));
     // Only the provenance comment names the input differently.
     let strip = |s: &str| {
         s.lines()
@@ -77,9 +77,9 @@ fn stdin_and_output_file_give_the_same_bytes_as_stdout() {
             .collect::<Vec<_>>()
             .join("\n")
     };
-    assert_eq!(strip(&direct), strip(&stdout(&piped)));
-    let o = d.run("creatmat", &[&f, "-o", "c.coef"], None);
-    assert!(o.status.success() && o.stdout.is_empty());
+    assert_eq!(strip(&direct), strip(piped.out()));
+    let o = d.run("creatmat", &[&f, "-o", "c.coef"]);
+    assert!((o.code == 0) && o.stdout.is_empty());
     assert_eq!(d.read("c.coef"), direct);
 }
 
@@ -88,12 +88,8 @@ fn report_model_reproduces_the_printed_formulas() {
     // ERTERM006: a 1 g bias on the origin y sensor; the printed CA0 drops it.
     let d = Dir::new();
     let f = testdata("erterm/ERTERM006.DAT");
-    let exact = read_coef(&stdout(&d.run("creatmat", &[&f], None)));
-    let report = read_coef(&stdout(&d.run(
-        "creatmat",
-        &[&f, "--model", "report"],
-        None,
-    )));
+    let exact = read_coef((d.run("creatmat", &[&f])).out());
+    let report = read_coef((d.run("creatmat", &[&f, "--model", "report"])).out());
     let g = nap_core::constants::G;
     assert!((exact.bi[2] + g / 3.0).abs() < 1e-12);
     assert_eq!(report.bi[2], 0.0);
@@ -113,9 +109,9 @@ fn with_line(n: usize, line: &str) -> String {
 fn bad(name: &str, text: &str, needle: &str) {
     let d = Dir::new();
     let f = d.write(name, text);
-    let o = d.run("creatmat", &[f.to_str().unwrap(), "-o", "out.coef"], None);
+    let o = d.run("creatmat", &[f.as_str(), "-o", "out.coef"]);
     assert_fails(&o, "creatmat", needle);
-    assert_eq!(d.files(), vec![name.to_string()], "no output left behind");
+    assert_eq!(d.listing(), vec![name.to_string()], "no output left behind");
 }
 
 #[test]
@@ -151,9 +147,9 @@ fn an_empty_file_is_refused() {
 #[test]
 fn a_missing_file_is_refused() {
     let d = Dir::new();
-    let o = d.run("creatmat", &["nope.dat", "-o", "out.coef"], None);
+    let o = d.run("creatmat", &["nope.dat", "-o", "out.coef"]);
     assert_fails(&o, "creatmat", "nope.dat");
-    assert!(d.files().is_empty());
+    assert!(d.listing().is_empty());
 }
 
 #[test]

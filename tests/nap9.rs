@@ -17,6 +17,8 @@
 //!   naplab and napfld output to the 4-value form, and unequal arms reach
 //!   the coefficients in their places.
 
+#[path = "common/mod.rs"]
+mod cli;
 #[path = "../crates/nap-core/tests/common/mod.rs"]
 mod common;
 
@@ -28,9 +30,8 @@ use nap_io::numbers::fmt_f64;
 use nap_io::trace::TraceReader;
 use nap_io::uds::{write_uds, NumForm, UdsFile};
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 
 const NAP9: &str = env!("CARGO_BIN_EXE_nap9");
 const CREATMAT: &str = env!("CARGO_BIN_EXE_creatmat");
@@ -50,27 +51,9 @@ fn root() -> &'static Path {
 
 /// Runs `bin` in `dir` with `args`, feeding `stdin` on a thread.
 fn run_in(bin: &str, dir: &Path, args: &[&str], stdin: Option<Vec<u8>>) -> Output {
-    let mut child = Command::new(bin)
-        .args(args)
-        .current_dir(dir)
-        .stdin(if stdin.is_some() {
-            Stdio::piped()
-        } else {
-            Stdio::null()
-        })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let feeder = stdin.map(|bytes| {
-        let mut pipe = child.stdin.take().unwrap();
-        std::thread::spawn(move || pipe.write_all(&bytes))
-    });
-    let out = child.wait_with_output().unwrap();
-    if let Some(f) = feeder {
-        f.join().unwrap().unwrap();
-    }
-    out
+    let mut cmd = Command::new(bin);
+    cmd.args(args);
+    cli::spawn_in(cmd, dir, stdin.as_deref())
 }
 
 /// Runs a tool that must succeed.

@@ -1,12 +1,12 @@
 //! napfld through the built binaries: the report's verification runs, the
 //! residual table, and bad input.
 
-mod support;
+mod common;
 
+use common::{assert_fails, testdata, Dir};
 use nap_core::constants::G;
 use nap_core::TraceSample;
 use nap_io::TraceReader;
-use support::{assert_fails, stderr, stdout, testdata, Dir};
 
 fn trace(text: &str) -> Vec<TraceSample> {
     TraceReader::new(text.as_bytes(), "t")
@@ -42,18 +42,16 @@ fn verify(
     let o = d.run(
         "naplab",
         &[&["--errors", e.as_str(), "-o", "lab.csv"], pulses].concat(),
-        None,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let o = d.run("creatmat", &[&e, "-o", "c.coef"], None);
-    assert!(o.status.success(), "{}", stderr(&o));
+    assert!((o.code == 0), "{}", o.stderr.clone());
+    let o = d.run("creatmat", &[&e, "-o", "c.coef"]);
+    assert!((o.code == 0), "{}", o.stderr.clone());
     let o = d.run(
         "napfld",
         &[&["--coef", "c.coef", "--input", "lab.csv"], fld].concat(),
-        None,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    (trace(&d.read("lab.csv")), trace(&stdout(&o)))
+    assert!((o.code == 0), "{}", o.stderr.clone());
+    (trace(&d.read("lab.csv")), trace(o.out()))
 }
 
 const ALL_AXES: [&str; 6] = [
@@ -127,10 +125,9 @@ fn report_layout_input_and_reference_table() {
             &ALL_AXES[..],
         ]
         .concat(),
-        None,
     );
-    assert!(o.status.success());
-    d.run("creatmat", &[&e, "-o", "c.coef"], None);
+    assert!((o.code == 0));
+    d.run("creatmat", &[&e, "-o", "c.coef"]);
     let o = d.run(
         "napfld",
         &[
@@ -143,10 +140,9 @@ fn report_layout_input_and_reference_table() {
             "-o",
             "f.csv",
         ],
-        None,
     );
-    assert!(o.status.success(), "{}", stderr(&o));
-    let table = stderr(&o);
+    assert!((o.code == 0), "{}", o.stderr.clone());
+    let table = o.stderr.clone();
     assert!(
         table.contains("residual against lab.txt (101 samples)"),
         "{table}"
@@ -182,9 +178,9 @@ fn a_7_column_input_is_corrected_too() {
         );
     }
     d.write("m.txt", &text);
-    let o = d.run("napfld", &["--coef", "c.coef", "--input", "m.txt"], None);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let (_, lin) = residual(&lab, &trace(&stdout(&o)));
+    let o = d.run("napfld", &["--coef", "c.coef", "--input", "m.txt"]);
+    assert!((o.code == 0), "{}", o.stderr.clone());
+    let (_, lin) = residual(&lab, &trace(o.out()));
     let (_, lin0) = residual(&lab, &fld);
     assert!(lin <= 1e-4 && (lin - lin0).abs() <= 1e-6, "{lin} vs {lin0}");
 }
@@ -194,23 +190,22 @@ fn bad(files: &[(&str, &str)], args: &[&str], needle: &str) {
     d.run(
         "creatmat",
         &[&testdata("erterm/ERTERM009.DAT"), "-o", "c.coef"],
-        None,
     );
     for (n, t) in files {
         d.write(n, t);
     }
-    let before = d.files();
-    let o = d.run("napfld", &[args, &["-o", "out.csv"]].concat(), None);
+    let before = d.listing();
+    let o = d.run("napfld", &[args, &["-o", "out.csv"]].concat());
     assert_fails(&o, "napfld", needle);
-    assert_eq!(d.files(), before, "no output left behind");
+    assert_eq!(d.listing(), before, "no output left behind");
 }
 
 #[test]
 fn singular_coefficients_are_refused() {
     let d = Dir::new();
-    let o = d.run("creatmat", &[&testdata("erterm/ERTERM009.DAT")], None);
+    let o = d.run("creatmat", &[&testdata("erterm/ERTERM009.DAT")]);
     // Zero the whole [A+I] block.
-    let text = stdout(&o);
+    let text = o.out().to_string();
     let mut out = String::new();
     let mut in_a = false;
     for l in text.lines() {

@@ -1,14 +1,14 @@
 //! naplab through the built binary.
 
-mod support;
+mod common;
 
+use common::{assert_fails, csv_rows, testdata, Dir};
 use nap_io::{TraceReader, TRACE_NAMES};
-use support::{assert_fails, csv_rows, stdout, testdata, Dir};
 
 fn lab(d: &Dir, args: &[&str]) -> String {
-    let o = d.run("naplab", args, None);
-    assert!(o.status.success(), "{}", support::stderr(&o));
-    stdout(&o)
+    let o = d.run("naplab", args);
+    assert!((o.code == 0), "{}", o.stderr.clone());
+    o.out().to_string()
 }
 
 #[test]
@@ -131,10 +131,9 @@ fn bad_input(text: &str, needle: &str) {
             "-o",
             "out.csv",
         ],
-        None,
     );
     assert_fails(&o, "naplab", needle);
-    assert_eq!(d.files(), vec!["in.txt".to_string()]);
+    assert_eq!(d.listing(), vec!["in.txt".to_string()]);
 }
 
 #[test]
@@ -173,30 +172,20 @@ fn bad_flags_are_errors() {
     let o = d.run(
         "naplab",
         &["--errors", &e, "--wdot-y", "square:1,2", "-o", "o.csv"],
-        None,
     );
-    assert_eq!(o.status.code(), Some(2));
-    assert!(support::stderr(&o).contains("unknown pulse kind 'square'"));
-    let o = d.run(
-        "naplab",
-        &["--errors", &e, "--dt", "0", "-o", "o.csv"],
-        None,
-    );
-    assert_eq!(o.status.code(), Some(2));
-    assert!(support::stderr(&o).contains("must be > 0"));
-    let o = d.run(
-        "naplab",
-        &["--errors", &e, "--dt", "-0.001", "-o", "o.csv"],
-        None,
-    );
-    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(Some(o.code), Some(2));
+    assert!(o.stderr.clone().contains("unknown pulse kind 'square'"));
+    let o = d.run("naplab", &["--errors", &e, "--dt", "0", "-o", "o.csv"]);
+    assert_eq!(Some(o.code), Some(2));
+    assert!(o.stderr.clone().contains("must be > 0"));
+    let o = d.run("naplab", &["--errors", &e, "--dt", "-0.001", "-o", "o.csv"]);
+    assert_eq!(Some(o.code), Some(2));
     let o = d.run(
         "naplab",
         &[
             "--errors", &e, "--start", "0.1", "--end", "0", "-o", "o.csv",
         ],
-        None,
     );
     assert_fails(&o, "naplab", "lies before the start");
-    assert!(d.files().is_empty());
+    assert!(d.listing().is_empty());
 }

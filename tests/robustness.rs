@@ -285,7 +285,8 @@ fn naplab_unknown_pulse_spec() {
         // A bad spec is a usage error (clap's own message, exit 2).
         assert_eq!(r.code, 2, "{spec}");
         assert!(
-            r.stderr.contains(&format!("bad pulse spec '{spec}': {why}")),
+            r.stderr
+                .contains(&format!("bad pulse spec '{spec}': {why}")),
             "{}",
             r.stderr
         );

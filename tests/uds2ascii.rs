@@ -2,8 +2,9 @@
 //! against its data README, the three number forms against each other, and
 //! each kind of damaged file against its message, exit code and output file.
 
+mod common;
+
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
@@ -22,27 +23,9 @@ fn real() -> Vec<u8> {
 
 /// Runs uds2ascii in `dir` with `args`, feeding `stdin` on a thread.
 fn run_in(dir: &Path, args: &[&str], stdin: Option<Vec<u8>>) -> Output {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdin(if stdin.is_some() {
-            Stdio::piped()
-        } else {
-            Stdio::null()
-        })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let feeder = stdin.map(|bytes| {
-        let mut pipe = child.stdin.take().unwrap();
-        std::thread::spawn(move || pipe.write_all(&bytes))
-    });
-    let out = child.wait_with_output().unwrap();
-    if let Some(f) = feeder {
-        f.join().unwrap().unwrap();
-    }
-    out
+    let mut cmd = Command::new(BIN);
+    cmd.args(args);
+    common::spawn_in(cmd, dir, stdin.as_deref())
 }
 
 fn run(args: &[&str]) -> Output {

@@ -20,6 +20,8 @@ pub fn exe(tool: &str) -> &'static str {
         "conv" => env!("CARGO_BIN_EXE_conv"),
         "expfile" => env!("CARGO_BIN_EXE_expfile"),
         "uds2ascii" => env!("CARGO_BIN_EXE_uds2ascii"),
+        "nap9" => env!("CARGO_BIN_EXE_nap9"),
+        "napcal" => env!("CARGO_BIN_EXE_napcal"),
         other => panic!("no tool {other}"),
     }
 }
@@ -187,35 +189,42 @@ impl Dir {
         self.spawn(cmd, None)
     }
 
-    fn spawn(&self, mut cmd: Command, stdin: Option<&[u8]>) -> Run {
-        let mut child = cmd
-            .current_dir(self.path())
-            .stdin(if stdin.is_some() {
-                Stdio::piped()
-            } else {
-                Stdio::null()
-            })
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let feeder = stdin.map(|bytes| {
-            let bytes = bytes.to_vec();
-            let mut pipe = child.stdin.take().unwrap();
-            // A tool may fail and close stdin before reading it all; that
-            // broken pipe is the tool's answer, not the test's failure.
-            std::thread::spawn(move || pipe.write_all(&bytes).ok())
-        });
-        let out = child.wait_with_output().unwrap();
-        if let Some(f) = feeder {
-            f.join().unwrap();
-        }
+    fn spawn(&self, cmd: Command, stdin: Option<&[u8]>) -> Run {
+        let out = spawn_in(cmd, self.path(), stdin);
         Run {
             code: out.status.code().unwrap_or(-1),
             stdout: out.stdout,
             stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
         }
     }
+}
+
+/// Runs `cmd` in `dir`, feeding `stdin` (if any) on a thread so that a tool
+/// writing much before it reads all its input cannot deadlock the test.
+pub fn spawn_in(mut cmd: Command, dir: &Path, stdin: Option<&[u8]>) -> std::process::Output {
+    let mut child = cmd
+        .current_dir(dir)
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let feeder = stdin.map(|bytes| {
+        let bytes = bytes.to_vec();
+        let mut pipe = child.stdin.take().unwrap();
+        // A tool may fail and close stdin before reading it all; that
+        // broken pipe is the tool's answer, not the test's failure.
+        std::thread::spawn(move || pipe.write_all(&bytes).ok())
+    });
+    let out = child.wait_with_output().unwrap();
+    if let Some(f) = feeder {
+        f.join().unwrap();
+    }
+    out
 }
 
 #[cfg(unix)]
@@ -293,4 +302,31 @@ pub fn parse_rows(text: &str) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
+}
+
+/// A file of the repository's testdata, as a path string.
+pub fn testdata(rel: &str) -> String {
+    root()
+        .join("testdata")
+        .join(rel)
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// Asserts a data failure (exit 1): one line on stderr starting with
+/// `<tool>: ` and containing `needle` somewhere, and no panic (for messages
+/// whose start is a path the test does not know exactly).
+#[track_caller]
+pub fn assert_fails(r: &Run, tool: &str, needle: &str) {
+    r.fails(tool, "");
+    assert!(
+        r.stderr.contains(needle),
+        "expected '{needle}' in: {}",
+        r.stderr
+    );
+}
+
+/// The rows of a csv trace (header skipped) as f64.
+pub fn csv_rows(text: &str) -> Vec<Vec<f64>> {
+    parse_csv(text).1
 }

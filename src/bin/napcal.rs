@@ -1,0 +1,365 @@
+//! napcal: laboratory calibration of the package's 78 system coefficients
+//! (Section 3.3, Appendix B Section 3, Table 3-1). The report describes the
+//! tests but ships no program to solve for the coefficients; this is it.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args, Parser, Subcommand};
+use nap::cli::{main_with, parse_step, FormatArg, ModelArg};
+use nap_core::calib::{self, Campaign, Noise, Normal, Record, ANGULAR_NOISE_PER_G};
+use nap_core::{Coefficients, SystemMatrices, TraceSample};
+use nap_io::output::{display_name, open_input, Output};
+use nap_io::trace::{ReportHeader, TraceFormat, TraceReader, TraceWriter};
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Laboratory calibration: fit the 78 coefficients of the laboratory
+/// equations (Figure 3) to calibration records, or plan (simulate) the
+/// Table 3-1 campaign that produces them.
+#[derive(Parser, Debug)]
+#[command(
+    version,
+    after_help = "Example:\n  napcal plan testdata/erterm/ERTERM004.DAT --dir cal\n  \
+                  napcal fit --manifest cal/manifest.txt -o fit.coef --report fit.txt\n  \
+                  naplab --errors testdata/erterm/ERTERM004.DAT --wdot-y halfsine:10000,0.1 -o lab.csv\n  \
+                  napfld --coef fit.coef --input lab.csv --reference lab.csv -o fld.csv"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    Fit(FitArgs),
+    Plan(PlanArgs),
+}
+
+/// Fit the coefficients to calibration records and write a coefficient file
+/// for napfld.
+///
+/// Each RECORD is a trace file (csv or report layout) of one calibration run:
+/// the rig's reference motion in the true columns (wx wy wz, rx ry rz in g,
+/// wdotx wdoty wdotz) and the package's output in the measured ones (qdot*,
+/// gdot*), as naplab writes them. Each channel is solved by least squares
+/// (QR and SVD) over all records. If the records leave a coefficient
+/// undetermined, napcal refuses and names it with the Table 3-1 test that
+/// would determine it. A summary goes to stderr.
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Example:\n  napcal fit cal/*.csv -o fit.coef --report fit.txt --per-record"
+)]
+struct FitArgs {
+    /// Calibration records (trace files); `-` reads stdin.
+    #[arg(value_name = "RECORD", required_unless_present = "manifest")]
+    records: Vec<String>,
+    /// A manifest written by `napcal plan` (run,test,description,frequency_hz,file):
+    /// its records are fitted too, with their test and frequency.
+    #[arg(long, value_name = "FILE")]
+    manifest: Option<String>,
+    /// Output coefficient file (default stdout).
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<String>,
+    /// Write the report (residual RMS, coefficients with standard errors,
+    /// condition number) to FILE.
+    #[arg(long, value_name = "FILE")]
+    report: Option<String>,
+    /// Also fit each record alone for the terms it determines, and tabulate
+    /// them against the record's excitation frequency (in the report).
+    #[arg(long)]
+    per_record: bool,
+}
+
+/// Simulate the Table 3-1 campaign for a package described by an error-term
+/// file: one trace file per run and a manifest, in DIR.
+///
+/// Test 1 static +-1 g on each axis; Test 2 linear sines; Test 3 constant
+/// angular velocity on each axis (a turntable at two speeds); Test 4
+/// sinusoidal rotation a*sin(wt) about each axis; Test 5 constant rotation
+/// about an axis in each coordinate plane tilted by --delta; Test 6 the
+/// tilted sinusoidal rotation. Rotation axes pass through the origin and
+/// gravity is left out of Tests 2-6 (Appendix B Section 3.1). Noise is
+/// Gaussian, seeded, on the measured channels only.
+#[derive(Args, Debug)]
+#[command(
+    after_help = "Example:\n  napcal plan testdata/erterm/ERTERMA.DAT --noise 0.5 --seed 7 --dir cal"
+)]
+struct PlanArgs {
+    /// Error-term file (Appendix E) of the simulated package; `-` reads stdin.
+    errfile: String,
+    /// Directory for the records and manifest.txt (created if missing).
+    #[arg(long, value_name = "DIR", default_value = ".")]
+    dir: String,
+    /// RMS noise on the linear channels (g); the angular channels get
+    /// 100 rad/s^2 per g unless --noise-angular is given.
+    #[arg(long, value_name = "G", default_value_t = 0.0, value_parser = non_negative)]
+    noise: f64,
+    /// RMS noise on the angular channels (rad/s^2).
+    #[arg(long, value_name = "RAD_S2", value_parser = non_negative)]
+    noise_angular: Option<f64>,
+    /// Seed of the noise generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Which tests to run (1-6).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6",
+          value_parser = clap::value_parser!(u8).range(1..=6))]
+    tests: Vec<u8>,
+    /// Sample interval (s).
+    #[arg(long, default_value_t = 0.001, value_parser = parse_step)]
+    dt: f64,
+    /// Length of each record (s).
+    #[arg(long, default_value_t = 0.5, value_parser = parse_step)]
+    duration: f64,
+    /// Amplitude of the linear sines of Test 2 (g).
+    #[arg(long, value_name = "G", default_value_t = 10.0, value_parser = parse_step)]
+    linear_amplitude: f64,
+    /// Frequencies of Test 2 (Hz).
+    #[arg(long, value_delimiter = ',', default_value = "10,40,160", value_parser = parse_step)]
+    linear_hz: Vec<f64>,
+    /// Frequencies of Tests 4 and 6 (Hz).
+    #[arg(long, value_delimiter = ',', default_value = "5,20,80", value_parser = parse_step)]
+    rotation_hz: Vec<f64>,
+    /// Amplitude `a` of the angular velocity a*sin(wt) of Tests 4 and 6 (rad/s).
+    #[arg(long, value_name = "RAD_S", default_value_t = 10.0, value_parser = parse_step)]
+    rotation_amplitude: f64,
+    /// Turntable speeds of Test 3, each on each axis (rad/s).
+    #[arg(long, value_name = "RAD_S", value_delimiter = ',', default_value = "20,40",
+          value_parser = parse_step)]
+    turntable: Vec<f64>,
+    /// Turntable speed of Test 5 about the tilted axis (rad/s).
+    #[arg(long, value_name = "RAD_S", default_value_t = 30.0, value_parser = parse_step)]
+    tilt_speed: f64,
+    /// Tilt of the rotation axis of Tests 5 and 6 (degrees).
+    #[arg(long, default_value_t = 30.0, value_parser = parse_tilt)]
+    delta: f64,
+    /// Coefficient model of the simulated package (see creatmat --help).
+    #[arg(long, value_enum, default_value_t = ModelArg::Exact)]
+    model: ModelArg,
+    /// Layout of the records.
+    #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
+    format: FormatArg,
+}
+
+fn non_negative(s: &str) -> Result<f64, String> {
+    match nap::cli::parse_finite(s)? {
+        v if v >= 0.0 => Ok(v),
+        _ => Err(format!("expected a number >= 0, found {s}")),
+    }
+}
+
+/// A tilt strictly between 0 and 90 degrees: at either end the axis lies on
+/// a coordinate axis and the cross term is not excited.
+fn parse_tilt(s: &str) -> Result<f64, String> {
+    match nap::cli::parse_finite(s)? {
+        v if v > 0.0 && v < 90.0 => Ok(v),
+        _ => Err(format!(
+            "expected an angle between 0 and 90 degrees, found {s}"
+        )),
+    }
+}
+
+/// Name of the manifest in a plan's directory.
+const MANIFEST: &str = "manifest.txt";
+/// The manifest's header row.
+const MANIFEST_HEADER: &str = "run,test,description,frequency_hz,file";
+
+/// A record listed by a manifest.
+struct Listed {
+    path: String,
+    test: Option<String>,
+    frequency_hz: Option<f64>,
+}
+
+/// Reads a manifest: `#` comments, the header row, then `run,test,
+/// description,frequency_hz,file` rows (the description may hold commas:
+/// the two fields after it are the last two). Files are relative to the
+/// manifest's directory.
+fn read_manifest(path: &str) -> Result<Vec<Listed>> {
+    let name = display_name(path, true);
+    let r = open_input(path).with_context(|| format!("cannot open {name}"))?;
+    let base = Path::new(path).parent().unwrap_or(Path::new(""));
+    let mut out = Vec::new();
+    let mut header = false;
+    for (i, line) in r.lines().enumerate() {
+        let line = line.with_context(|| format!("{name}:{}", i + 1))?;
+        let text = line.trim();
+        if text.is_empty() || text.starts_with('#') {
+            continue;
+        }
+        if !header {
+            if text != MANIFEST_HEADER {
+                bail!(
+                    "{name}:{}: expected the header {MANIFEST_HEADER}, found {text:?}",
+                    i + 1
+                );
+            }
+            header = true;
+            continue;
+        }
+        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+        let n = fields.len();
+        if n < 5 {
+            bail!(
+                "{name}:{}: expected 5 fields ({MANIFEST_HEADER}), found {n}",
+                i + 1
+            );
+        }
+        let frequency_hz = match fields[n - 2].parse::<f64>() {
+            Ok(f) if f.is_finite() && f >= 0.0 => f,
+            _ => bail!(
+                "{name}:{}: field frequency_hz: expected a number >= 0, found {:?}",
+                i + 1,
+                fields[n - 2]
+            ),
+        };
+        let file = base.join(fields[n - 1]);
+        out.push(Listed {
+            path: file.to_string_lossy().into_owned(),
+            test: Some(fields[1].to_string()).filter(|t| !t.is_empty()),
+            frequency_hz: Some(frequency_hz),
+        });
+    }
+    if !header {
+        bail!("{name}: expected the header {MANIFEST_HEADER}, found end of file");
+    }
+    Ok(out)
+}
+
+/// Reads one record (either trace layout) and reduces it for the fit.
+fn read_record(listed: &Listed) -> Result<Record> {
+    let name = display_name(&listed.path, true);
+    let r = open_input(&listed.path).with_context(|| format!("cannot open {name}"))?;
+    let samples: Vec<TraceSample> = TraceReader::new(r, &name)?.collect::<Result<_, _>>()?;
+    let mut rec = Record::from_samples(name, &samples)?;
+    rec.test.clone_from(&listed.test);
+    rec.frequency_hz = listed.frequency_hz;
+    Ok(rec)
+}
+
+fn fit(args: FitArgs) -> Result<()> {
+    let mut listed: Vec<Listed> = args
+        .records
+        .iter()
+        .map(|p| Listed {
+            path: p.clone(),
+            test: None,
+            frequency_hz: None,
+        })
+        .collect();
+    if let Some(m) = &args.manifest {
+        listed.extend(read_manifest(m)?);
+    }
+    let records = listed.iter().map(read_record).collect::<Result<Vec<_>>>()?;
+    let cal = calib::fit(&records, args.per_record)?;
+    let sys = SystemMatrices::from_coefficients(&cal.coefficients);
+    let field = sys
+        .field()
+        .context("the fitted coefficients cannot correct anything")?;
+    let mut header = vec![format!(
+        "nap napcal {} fit to {} records ({} samples)",
+        env!("CARGO_PKG_VERSION"),
+        cal.records,
+        cal.samples
+    )];
+    header.extend(cal.summary().lines().skip(1).map(str::to_string));
+    header.extend(records.iter().map(|r| format!("record {}", r.name)));
+    let mut out = Output::create(args.output.as_deref()).context("cannot create the output")?;
+    let mut report = match &args.report {
+        Some(p) => Some(Output::create(Some(p)).with_context(|| format!("cannot create {p}"))?),
+        None => None,
+    };
+    nap_io::coef::write_coefficients(&mut out, &header, &sys, &field)?;
+    if let Some(r) = report.as_mut() {
+        write!(r, "{cal}").context("cannot write the report")?;
+    }
+    out.commit().context("cannot write the output")?;
+    if let Some(r) = report {
+        r.commit().context("cannot write the report")?;
+    }
+    eprintln!("napcal: {}", cal.summary());
+    Ok(())
+}
+
+fn plan(args: PlanArgs) -> Result<()> {
+    let terms = nap_io::erterm::read_error_terms_path(&args.errfile)?;
+    let coef = Coefficients::from_error_terms(&terms, args.model.into());
+    let sys = SystemMatrices::from_coefficients(&coef);
+    let campaign = Campaign {
+        tests: std::array::from_fn(|i| args.tests.contains(&(i as u8 + 1))),
+        dt: args.dt,
+        duration: args.duration,
+        static_g: 1.0,
+        linear_amplitude_g: args.linear_amplitude,
+        linear_frequencies_hz: args.linear_hz.clone(),
+        turntable_speeds: args.turntable.clone(),
+        rotation_amplitude: args.rotation_amplitude,
+        rotation_frequencies_hz: args.rotation_hz.clone(),
+        tilt_speed: args.tilt_speed,
+        tilt: args.delta.to_radians(),
+    };
+    let grid = campaign.grid()?;
+    let noise = Noise {
+        linear_g: args.noise,
+        angular: args
+            .noise_angular
+            .unwrap_or(args.noise * ANGULAR_NOISE_PER_G),
+    };
+    let dir = PathBuf::from(&args.dir);
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let format: TraceFormat = args.format.into();
+    let mut header = ReportHeader::from_error_terms(&terms);
+    (header.stime, header.dtime, header.ftime) = (0.0, grid.dt, grid.t(grid.steps));
+    let mut rng = Normal::new(args.seed);
+    let mut manifest = format!(
+        "# napcal plan: Table 3-1 campaign for {}; noise {} g linear, {} rad/s^2 angular \
+         (RMS); seed {}\n{MANIFEST_HEADER}\n",
+        args.errfile, noise.linear_g, noise.angular, args.seed
+    );
+    let runs = campaign.runs();
+    for run in &runs {
+        let file = format!(
+            "{}.{}",
+            run.name,
+            if args.format == FormatArg::Csv {
+                "csv"
+            } else {
+                "dat"
+            }
+        );
+        let path = dir.join(&file);
+        let out = Output::create(Some(&path.to_string_lossy()))
+            .with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = TraceWriter::new(out, format, &header)?;
+        for s in calib::simulate(&sys, run, grid, noise, &mut rng) {
+            w.write(&s)?;
+        }
+        w.finish()?
+            .commit()
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        manifest += &format!(
+            "{},{},{},{},{file}\n",
+            run.name, run.test, run.description, run.frequency_hz
+        );
+    }
+    let path = dir.join(MANIFEST);
+    let mut out = Output::create(Some(&path.to_string_lossy()))
+        .with_context(|| format!("cannot create {}", path.display()))?;
+    out.write_all(manifest.as_bytes())?;
+    out.commit()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    eprintln!(
+        "napcal: wrote {} records of {} samples and {} to {}",
+        runs.len(),
+        grid.len(),
+        MANIFEST,
+        dir.display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    main_with("napcal", || match Cli::parse().command {
+        Command::Fit(a) => fit(a),
+        Command::Plan(a) => plan(a),
+    })
+}

@@ -1,6 +1,7 @@
-//! Two helper threads so that a long record streams at the speed of its
-//! slowest stage rather than the sum of all three: one thread parses the
-//! input, the main thread runs the model, one thread formats and writes.
+//! Helper threads so that a long record streams at the speed of its slowest
+//! stage rather than the sum of all of them: one thread parses the input
+//! ([`ReadAhead`]), the main thread runs the model, worker threads format
+//! the output and one more writes it in order ([`ParallelWrite`]).
 //!
 //! Items travel in batches over bounded channels, so memory stays bounded
 //! (a few batches) whatever the record's length, and order is kept.
@@ -88,36 +89,77 @@ impl<T, E> Iterator for ReadAhead<T, E> {
     }
 }
 
-/// A sink whose `write` hands items to a thread that consumes them.
-pub struct WriteBehind<T: Send + 'static, R: Send + 'static> {
-    tx: Option<SyncSender<Vec<T>>>,
+/// Formatting spread over worker threads, writing in order: items are
+/// batched, each batch is formatted into bytes by one of `workers` threads,
+/// and one more thread writes the byte buffers to the output in their
+/// original order. Formatting a trace's numbers costs more than computing
+/// them; this is what lets napfld stream faster than one core formats.
+pub struct ParallelWrite<T: Send + 'static, W: Send + 'static> {
+    tx: Option<SyncSender<(u64, Vec<T>)>>,
     batch: Vec<T>,
-    handle: Option<JoinHandle<Result<R>>>,
+    seq: u64,
+    workers: Vec<JoinHandle<Result<()>>>,
+    writer: Option<JoinHandle<Result<W>>>,
 }
 
-impl<T: Send + 'static, R: Send + 'static> WriteBehind<T, R> {
-    /// Starts the writer thread: `consume` receives every item in order and
-    /// `finish` turns the consumer's state into the result returned by
-    /// [`WriteBehind::finish`].
-    pub fn spawn<S, C, F>(mut state: S, mut consume: C, finish: F) -> WriteBehind<T, R>
+impl<T: Send + 'static, W: std::io::Write + Send + 'static> ParallelWrite<T, W> {
+    /// Starts `workers` formatters, each with its own state from `make`
+    /// and formatting a batch with `format`, and the writer over `out`.
+    pub fn spawn<S, M, F>(out: W, workers: usize, make: M, format: F) -> ParallelWrite<T, W>
     where
-        S: Send + 'static,
-        C: FnMut(&mut S, &T) -> Result<()> + Send + 'static,
-        F: FnOnce(S) -> Result<R> + Send + 'static,
+        S: 'static,
+        M: Fn() -> S + Send + Sync + 'static,
+        F: Fn(&mut S, &[T], &mut Vec<u8>) -> Result<()> + Send + Sync + 'static,
     {
-        let (tx, rx) = sync_channel::<Vec<T>>(DEPTH);
-        let handle = std::thread::spawn(move || {
-            for batch in rx {
-                for item in &batch {
-                    consume(&mut state, item)?;
+        let (tx, rx) = sync_channel::<(u64, Vec<T>)>(DEPTH);
+        let (btx, brx) = sync_channel::<(u64, Vec<u8>)>(DEPTH * workers.max(1));
+        let rx = std::sync::Arc::new(std::sync::Mutex::new(rx));
+        let make = std::sync::Arc::new(make);
+        let format = std::sync::Arc::new(format);
+        let workers = (0..workers.max(1))
+            .map(|_| {
+                let (rx, btx) = (rx.clone(), btx.clone());
+                let (make, format) = (make.clone(), format.clone());
+                std::thread::spawn(move || -> Result<()> {
+                    let mut state = make();
+                    loop {
+                        // The lock is held only to take the next batch.
+                        let next = rx
+                            .lock()
+                            .map_err(|_| anyhow!("a formatter panicked"))?
+                            .recv();
+                        let Ok((seq, batch)) = next else {
+                            return Ok(());
+                        };
+                        let mut bytes = Vec::with_capacity(batch.len() * 320);
+                        format(&mut state, &batch, &mut bytes)?;
+                        if btx.send((seq, bytes)).is_err() {
+                            return Ok(());
+                        }
+                    }
+                })
+            })
+            .collect();
+        drop(btx);
+        let writer = std::thread::spawn(move || -> Result<W> {
+            let mut out = out;
+            let mut pending = std::collections::BTreeMap::new();
+            let mut next = 0u64;
+            for (seq, bytes) in brx {
+                pending.insert(seq, bytes);
+                while let Some(b) = pending.remove(&next) {
+                    out.write_all(&b)?;
+                    next += 1;
                 }
             }
-            finish(state)
+            Ok(out)
         });
-        WriteBehind {
+        ParallelWrite {
             tx: Some(tx),
             batch: Vec::with_capacity(BATCH),
-            handle: Some(handle),
+            seq: 0,
+            workers,
+            writer: Some(writer),
         }
     }
 
@@ -125,52 +167,75 @@ impl<T: Send + 'static, R: Send + 'static> WriteBehind<T, R> {
     pub fn write(&mut self, item: T) -> Result<()> {
         self.batch.push(item);
         if self.batch.len() == BATCH {
-            self.flush_batch()?;
+            self.send_batch()?;
         }
         Ok(())
     }
 
-    fn flush_batch(&mut self) -> Result<()> {
+    fn send_batch(&mut self) -> Result<()> {
         let full = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
-        let sent = self.tx.as_ref().map(|tx| tx.send(full).is_ok());
-        if sent == Some(true) {
+        let seq = self.seq;
+        self.seq += 1;
+        let sent = self
+            .tx
+            .as_ref()
+            .is_some_and(|tx| tx.send((seq, full)).is_ok());
+        if sent {
             Ok(())
         } else {
-            // The writer stopped early: its own error says why.
             Err(self
                 .join()
                 .err()
-                .unwrap_or_else(|| anyhow!("the output thread stopped")))
+                .unwrap_or_else(|| anyhow!("the output threads stopped")))
         }
     }
 
-    fn join(&mut self) -> Result<R> {
+    /// Stops the workers and the writer and returns the writer's result (a
+    /// worker's error first).
+    fn join(&mut self) -> Result<W> {
         self.tx = None;
-        match self.handle.take() {
+        let mut first_err = None;
+        for h in self.workers.drain(..) {
+            match h.join() {
+                Ok(Ok(())) => {}
+                Ok(Err(e)) => {
+                    first_err.get_or_insert(e);
+                }
+                Err(_) => {
+                    first_err.get_or_insert(anyhow!("a formatter panicked"));
+                }
+            }
+        }
+        let written = match self.writer.take() {
             Some(h) => h
                 .join()
                 .map_err(|_| anyhow!("the output thread panicked"))?,
             None => Err(anyhow!("the output thread already finished")),
+        };
+        match first_err {
+            Some(e) => Err(e),
+            None => written,
         }
     }
 
-    /// Sends what is left, waits for the writer and returns its result.
-    pub fn finish(mut self) -> Result<R> {
+    /// Sends what is left, waits for every thread and returns the output.
+    pub fn finish(mut self) -> Result<W> {
         if !self.batch.is_empty() {
-            self.flush_batch()?;
+            self.send_batch()?;
         }
         self.join()
     }
 }
 
-impl<T: Send + 'static, R: Send + 'static> Drop for WriteBehind<T, R> {
-    /// On an early return (an error upstream) the writer thread is stopped
-    /// and joined, so that what it holds, an uncommitted output file above
-    /// all, is dropped (and removed) before the process exits.
+impl<T: Send + 'static, W: Send + 'static> Drop for ParallelWrite<T, W> {
+    /// On an early return the threads are stopped and joined, so that the
+    /// output they hold (an uncommitted file) is dropped and removed.
     fn drop(&mut self) {
         self.tx = None;
-        if let Some(h) = self.handle.take() {
-            // Its result is of no use any more: the run already failed.
+        for h in self.workers.drain(..) {
+            let _unused = h.join();
+        }
+        if let Some(h) = self.writer.take() {
             let _unused = h.join();
         }
     }

@@ -7,7 +7,7 @@ use nap::cli::{
     main_with, parse_finite, parse_omega0, parse_step, stream_error, FormatArg, InterpArg,
     MethodArg, PulseArgs,
 };
-use nap::pipeline::{ReadAhead, WriteBehind};
+use nap::pipeline::{ParallelWrite, ReadAhead};
 use nap::residual::Residuals;
 use nap_core::{field_run, FieldMatrices, SampleStream, TimeGrid, TraceSample, Vec3, Vec6};
 use nap_io::output::{display_name, open_input, Output};
@@ -76,6 +76,9 @@ struct Args {
     output: Option<String>,
 }
 
+/// Threads that format the output (formatting costs more than correcting).
+const FORMAT_THREADS: usize = 2;
+
 /// Pulse defaults: the report's usual run (its error files' header).
 const PULSE_DT: f64 = 0.001;
 const PULSE_END: f64 = 0.1;
@@ -103,13 +106,23 @@ fn write_run(
             Some(Residuals::new(TraceReader::new(r, &name)?, name))
         }
     };
-    let out = Output::create(args.output.as_deref())
+    let mut out = Output::create(args.output.as_deref())
         .with_context(|| format!("cannot create {}", args.output.as_deref().unwrap_or("-")))?;
-    let writer = TraceWriter::new(out, args.format.into(), header)?;
-    let mut sink = WriteBehind::spawn(
-        writer,
-        |w, s: &TraceSample| Ok(w.write(s)?),
-        |w| Ok(w.finish()?),
+    // The header now; the samples' formatting is spread over two threads.
+    let format = args.format.into();
+    TraceWriter::new(&mut out, format, header)?;
+    let mut sink = ParallelWrite::spawn(
+        out,
+        FORMAT_THREADS,
+        move || TraceWriter::body(Vec::new(), format),
+        |w, batch: &[TraceSample], bytes| {
+            std::mem::swap(w.get_mut(), bytes);
+            for s in batch {
+                w.write(s)?;
+            }
+            std::mem::swap(w.get_mut(), bytes);
+            Ok(())
+        },
     );
     for s in samples {
         let s = s?;

@@ -218,6 +218,23 @@ impl<W: Write> TraceWriter<W> {
         })
     }
 
+    /// A writer of samples only, without the layout's header: for
+    /// formatting batches of a trace on several threads into buffers that
+    /// are written, in order, after a header written by [`TraceWriter::new`].
+    pub fn body(w: W, format: TraceFormat) -> TraceWriter<W> {
+        TraceWriter {
+            w,
+            format,
+            line: Vec::with_capacity(512),
+            num: ryu::Buffer::new(),
+        }
+    }
+
+    /// The underlying writer (for a [`TraceWriter::body`] over a buffer).
+    pub fn get_mut(&mut self) -> &mut W {
+        &mut self.w
+    }
+
     /// The layout being written.
     pub fn format(&self) -> TraceFormat {
         self.format

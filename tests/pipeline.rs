@@ -111,7 +111,16 @@ fn examples(help: &str) -> Vec<String> {
 
 #[test]
 fn every_help_has_a_description_units_and_an_example_that_runs_on_the_testdata() {
-    let tools = ["creatmat", "naplab", "napfld", "conv", "expfile"];
+    let tools = [
+        "creatmat",
+        "naplab",
+        "napfld",
+        "conv",
+        "expfile",
+        "uds2ascii",
+        "nap9",
+        "napcal",
+    ];
     for tool in tools {
         let dir = Dir::new();
         let r = dir.run(tool, &["--help"]);
@@ -119,8 +128,9 @@ fn every_help_has_a_description_units_and_an_example_that_runs_on_the_testdata()
         let help = r.out();
         let first = help.lines().next().unwrap_or("");
         assert!(first.len() > 20, "{tool}: one-line description: {first:?}");
+        // uds2ascii passes the file's own units through (YUNITS).
         assert!(
-            help.contains("in/s^2") || help.contains("rad/s^2"),
+            help.contains("in/s^2") || help.contains("rad/s^2") || help.contains("YUNITS"),
             "{tool}: --help names no units"
         );
         let lines = examples(help);
@@ -131,7 +141,8 @@ fn every_help_has_a_description_units_and_an_example_that_runs_on_the_testdata()
             let run = dir.sh(&line);
             assert_no_panic(&run.stderr);
             assert_eq!(run.code, 0, "{tool} example `{line}`:\n{}", run.stderr);
-            for t in tools {
+            // napcal reports what it wrote and fitted on stderr by design.
+            for t in tools.iter().filter(|t| **t != "napcal") {
                 assert!(
                     !run.stderr.contains(&format!("{t}: ")),
                     "{tool} example `{line}` reported an error:\n{}",

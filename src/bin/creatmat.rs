@@ -13,8 +13,12 @@ use std::process::ExitCode;
 ///
 /// Reads an Appendix E error-term file (biases in in/s^2, sensitivities
 /// dimensionless, location errors and arms in inches) and writes a
-/// coefficient file for napfld. A singular or ill-conditioned [A+I] is an
-/// error that gives the condition number.
+/// coefficient file for napfld. The matrices act on the report's internal
+/// units: angular accelerations in rad/s^2, linear in in/s^2, angular
+/// velocities in rad/s (so [BI] holds rad/s^2 for the angular rows, in/s^2
+/// for the linear ones). A singular or ill-conditioned [A+I] is an error
+/// that gives the condition number. Run the example from the repository
+/// root.
 #[derive(Parser, Debug)]
 #[command(
     version,

@@ -16,6 +16,11 @@ use std::process::ExitCode;
 /// Laboratory calibration: fit the 78 coefficients of the laboratory
 /// equations (Figure 3) to calibration records, or plan (simulate) the
 /// Table 3-1 campaign that produces them.
+///
+/// Records are trace files (naplab's layout): angular velocity in rad/s,
+/// angular acceleration in rad/s^2, linear acceleration in g (in/s^2 inside
+/// the fit). The coefficient file is in the units of creatmat's (see
+/// docs/CALIBRATION.md for each coefficient's unit).
 #[derive(Parser, Debug)]
 #[command(
     version,

@@ -25,8 +25,11 @@ use std::process::ExitCode;
 #[command(
     version,
     allow_negative_numbers = true,
-    after_help = "Example (Test 20 of the report):\n  naplab --errors testdata/erterm/ERTERM012.DAT \
-                  --wdot-y halfsine:10000,0.1 --acc-x halfsine:50,0.1 -o test20.csv"
+    after_help = "Examples (from the repository root):\n  \
+        naplab --errors testdata/erterm/ERTERM012.DAT --wdot-y halfsine:10000,0.1 \
+        --acc-x halfsine:50,0.1 -o test20.csv   # Test 20 of the report\n  \
+        expfile --dt 0.001 --qdotx testdata/channels/qdotx-g.txt --gdoty testdata/channels/gdoty-rad.txt \
+        | naplab --errors testdata/erterm/ERTERM012.DAT --input - --end 0.1 -o lab.csv"
 )]
 struct Args {
     /// Error-term file (Appendix E); `-` reads stdin.

@@ -633,7 +633,7 @@ fn bad_inputs_fail_cleanly() {
     let out = run_in(d, NAPCAL, &["fit", "--manifest", "m.txt"]);
     assert_eq!(
         stderr(&out),
-        "napcal: m.txt:2: field frequency_hz: expected a number >= 0, found \"fast\"\n"
+        "napcal: m.txt:2: expected a frequency_hz >= 0, found \"fast\"\n"
     );
     fs::write(d.join("r.csv"), "time,wx\n").unwrap();
     let out = run_in(d, NAPCAL, &["fit", "r.csv", "-o", "x.coef"]);

@@ -2,14 +2,16 @@
 //! (Section 3.3, Appendix B Section 3, Table 3-1). The report describes the
 //! tests but ships no program to solve for the coefficients; this is it.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use nap::cli::{main_with, parse_step, FormatArg, ModelArg};
 use nap_core::calib::{self, Campaign, Noise, Normal, Record, ANGULAR_NOISE_PER_G};
 use nap_core::{Coefficients, SystemMatrices, TraceSample};
+use nap_io::manifest::{self, ManifestEntry};
 use nap_io::output::{display_name, open_input, Output};
 use nap_io::trace::{ReportHeader, TraceFormat, TraceReader, TraceWriter};
-use std::io::{BufRead, Write};
+
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -165,9 +167,6 @@ fn parse_tilt(s: &str) -> Result<f64, String> {
 
 /// Name of the manifest in a plan's directory.
 const MANIFEST: &str = "manifest.txt";
-/// The manifest's header row.
-const MANIFEST_HEADER: &str = "run,test,description,frequency_hz,file";
-
 /// A record listed by a manifest.
 struct Listed {
     path: String,
@@ -175,59 +174,19 @@ struct Listed {
     frequency_hz: Option<f64>,
 }
 
-/// Reads a manifest: `#` comments, the header row, then `run,test,
-/// description,frequency_hz,file` rows (the description may hold commas:
-/// the two fields after it are the last two). Files are relative to the
-/// manifest's directory.
+/// The records a manifest lists, their files relative to its directory.
 fn read_manifest(path: &str) -> Result<Vec<Listed>> {
     let name = display_name(path, true);
     let r = open_input(path).with_context(|| format!("cannot open {name}"))?;
     let base = Path::new(path).parent().unwrap_or(Path::new(""));
-    let mut out = Vec::new();
-    let mut header = false;
-    for (i, line) in r.lines().enumerate() {
-        let line = line.with_context(|| format!("{name}:{}", i + 1))?;
-        let text = line.trim();
-        if text.is_empty() || text.starts_with('#') {
-            continue;
-        }
-        if !header {
-            if text != MANIFEST_HEADER {
-                bail!(
-                    "{name}:{}: expected the header {MANIFEST_HEADER}, found {text:?}",
-                    i + 1
-                );
-            }
-            header = true;
-            continue;
-        }
-        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-        let n = fields.len();
-        if n < 5 {
-            bail!(
-                "{name}:{}: expected 5 fields ({MANIFEST_HEADER}), found {n}",
-                i + 1
-            );
-        }
-        let frequency_hz = match fields[n - 2].parse::<f64>() {
-            Ok(f) if f.is_finite() && f >= 0.0 => f,
-            _ => bail!(
-                "{name}:{}: field frequency_hz: expected a number >= 0, found {:?}",
-                i + 1,
-                fields[n - 2]
-            ),
-        };
-        let file = base.join(fields[n - 1]);
-        out.push(Listed {
-            path: file.to_string_lossy().into_owned(),
-            test: Some(fields[1].to_string()).filter(|t| !t.is_empty()),
-            frequency_hz: Some(frequency_hz),
-        });
-    }
-    if !header {
-        bail!("{name}: expected the header {MANIFEST_HEADER}, found end of file");
-    }
-    Ok(out)
+    Ok(manifest::read_manifest(r, &name)?
+        .into_iter()
+        .map(|e| Listed {
+            path: base.join(&e.file).to_string_lossy().into_owned(),
+            test: Some(e.test).filter(|t| !t.is_empty()),
+            frequency_hz: Some(e.frequency_hz),
+        })
+        .collect())
 }
 
 /// Reads one record (either trace layout) and reduces it for the fit.
@@ -315,11 +274,12 @@ fn plan(args: PlanArgs) -> Result<()> {
     let mut header = ReportHeader::from_error_terms(&terms);
     (header.stime, header.dtime, header.ftime) = (0.0, grid.dt, grid.t(grid.steps));
     let mut rng = Normal::new(args.seed);
-    let mut manifest = format!(
-        "# napcal plan: Table 3-1 campaign for {}; noise {} g linear, {} rad/s^2 angular \
-         (RMS); seed {}\n{MANIFEST_HEADER}\n",
+    let comment = format!(
+        "napcal plan: Table 3-1 campaign for {}; noise {} g linear, {} rad/s^2 angular \
+         (RMS); seed {}",
         args.errfile, noise.linear_g, noise.angular, args.seed
     );
+    let mut entries = Vec::new();
     let runs = campaign.runs();
     for run in &runs {
         let file = format!(
@@ -341,15 +301,18 @@ fn plan(args: PlanArgs) -> Result<()> {
         w.finish()?
             .commit()
             .with_context(|| format!("cannot write {}", path.display()))?;
-        manifest += &format!(
-            "{},{},{},{},{file}\n",
-            run.name, run.test, run.description, run.frequency_hz
-        );
+        entries.push(ManifestEntry {
+            run: run.name.clone(),
+            test: run.test.to_string(),
+            description: run.description.clone(),
+            frequency_hz: run.frequency_hz,
+            file,
+        });
     }
     let path = dir.join(MANIFEST);
     let mut out = Output::create(Some(&path.to_string_lossy()))
         .with_context(|| format!("cannot create {}", path.display()))?;
-    out.write_all(manifest.as_bytes())?;
+    manifest::write_manifest(&mut out, &comment, &entries)?;
     out.commit()
         .with_context(|| format!("cannot write {}", path.display()))?;
     eprintln!(

@@ -90,7 +90,8 @@ fn experimental_input_matches_pulses_at_the_samples() {
     let d = Dir::new();
     let mut text = String::from("# t ax ay az wdotx wdoty wdotz\n");
     for i in 0..=100 {
-        let t = i as f64 * 0.001;
+        // The decimal times i/1000, as a lab's file would hold them.
+        let t = i as f64 / 1000.0;
         let w = 20_000.0 * (std::f64::consts::PI * t / 0.1).sin();
         text += &format!("{t} 0 0 0 0 {w} 0\n");
     }

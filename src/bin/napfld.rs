@@ -171,10 +171,12 @@ fn run(args: Args) -> Result<()> {
     let first = stream.first_time().map_err(|e| stream_error(&name, e))?;
     let dt = match args.dt {
         Some(dt) => dt,
-        None => stream
-            .first_interval()
-            .map_err(|e| stream_error(&name, e))?
-            .with_context(|| format!("{name}: one sample only; give --dt"))?,
+        None => nap_core::grid::tidy_step(
+            stream
+                .first_interval()
+                .map_err(|e| stream_error(&name, e))?
+                .with_context(|| format!("{name}: one sample only; give --dt"))?,
+        ),
     };
     let start = args.start.unwrap_or(first);
     let grid = match end {

@@ -16,6 +16,10 @@ awk -v n="$n" 'BEGIN { dt = 1e-5; pi = 3.141592653589793
       2000 * sin(5 * t), 1500 * s, -1000 * cos(11 * t) } }' > "$work/in.txt"
 target/release/creatmat testdata/erterm/ERTERM004.DAT -o "$work/c.coef"
 for run in 1 2 3; do
+  # Start each run with the previous run's output gone and flushed, so that
+  # its write-back is not timed against this one.
+  rm -f "$work/out.csv"
+  sync
   /usr/bin/time -f "%e %M" -o "$work/time" \
     target/release/napfld --coef "$work/c.coef" --input "$work/in.txt" -o "$work/out.csv"
   read -r secs kb < "$work/time"

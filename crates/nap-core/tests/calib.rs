@@ -6,26 +6,11 @@
 
 mod common;
 
-use common::Rng;
+use common::{parse_erterm, Rng};
 use nap_core::calib::{
     fit, simulate, CalibError, Calibration, Campaign, Noise, Normal, Record, RECORD_PREFERENCE,
 };
 use nap_core::{Channel, Coefficients, ErrorTerms, Model, SystemMatrices, TraceSample, Vec3, Vec6};
-
-/// A minimal reader of the shipped matrices (nap-io has the strict one;
-/// nap-core cannot depend on it).
-fn parse_erterm(text: &str) -> ErrorTerms {
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .filter(|l| !l.starts_with('*') && !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
-        .collect();
-    let mut t = ErrorTerms::perfect(rows[0][3]);
-    for (i, r) in rows[1..].iter().enumerate() {
-        t.rows[i].copy_from_slice(r);
-    }
-    t
-}
 
 /// A package with every kind of error: biases up to 5 in/s^2, sensitivities
 /// up to 2 %, location errors up to 0.05 in, arms 1.5, 1.8, 2.1 in.

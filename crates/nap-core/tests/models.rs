@@ -2,6 +2,8 @@
 
 mod common;
 
+use common::parse_erterm;
+
 use approx::assert_relative_eq;
 use nap_core::constants::G;
 use nap_core::{
@@ -14,21 +16,6 @@ use std::convert::Infallible;
 /// with the coordinate planes through the seismic centres.
 fn erterm009() -> ErrorTerms {
     parse_erterm(include_str!("../../../testdata/erterm/ERTERM009.DAT"))
-}
-
-/// A minimal reader of the shipped matrices for these tests (nap-io has the
-/// real, strict one; nap-core cannot depend on it).
-fn parse_erterm(text: &str) -> ErrorTerms {
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .filter(|l| !l.starts_with('*') && !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
-        .collect();
-    let mut t = ErrorTerms::perfect(rows[0][3]);
-    for (i, r) in rows[1..].iter().enumerate() {
-        t.rows[i].copy_from_slice(r);
-    }
-    t
 }
 
 fn system(t: &ErrorTerms) -> SystemMatrices {

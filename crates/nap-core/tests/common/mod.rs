@@ -43,6 +43,22 @@ pub fn package_outputs(t: &ErrorTerms, q: &[f64; 9]) -> Vec6 {
     )
 }
 
+/// A minimal reader of the shipped matrices (comma-separated, as they are)
+/// for these tests: nap-io has the real, strict one, and nap-core cannot
+/// depend on it.
+pub fn parse_erterm(text: &str) -> ErrorTerms {
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .filter(|l| !l.starts_with('*') && !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split(',').map(|v| v.trim().parse().unwrap()).collect())
+        .collect();
+    let mut t = ErrorTerms::perfect(rows[0][3]);
+    for (i, r) in rows[1..].iter().enumerate() {
+        t.rows[i].copy_from_slice(r);
+    }
+    t
+}
+
 /// A small deterministic generator (xorshift) so tests need no extra crate.
 pub struct Rng(pub u64);
 

@@ -258,3 +258,45 @@ fn nan_in_a_trace_names_its_line() {
         "t.csv:3:",
     );
 }
+
+#[test]
+fn an_overflowing_correction_is_refused_and_leaves_no_file() {
+    // 1e308 in/s^2 through [C] (entries above 1 for ERTERM012's angular
+    // rows) overflows to inf: the formatter threads refuse to write it and
+    // the uncommitted output is removed.
+    let d = Dir::new();
+    d.run(
+        "creatmat",
+        &[&testdata("erterm/ERTERM012.DAT"), "-o", "c.coef"],
+    );
+    let mut t = String::new();
+    for i in 0..5000 {
+        let v = if i == 4000 { "1e308" } else { "0" };
+        t += &format!("{} {v} 0 {v} 0 0 0\n", i as f64 / 1000.0);
+    }
+    d.write("m.txt", &t);
+    let before = d.listing();
+    let o = d.run(
+        "napfld",
+        &["--coef", "c.coef", "--input", "m.txt", "-o", "out.csv"],
+    );
+    assert_fails(&o, "napfld", "not a finite number");
+    assert_eq!(d.listing(), before, "no output left behind");
+}
+
+#[test]
+fn report_layout_output_without_end_reads_the_record_first() {
+    let d = Dir::new();
+    let (lab, _) = verify(&d, "ERTERM009", &ALL_AXES, &[]);
+    let o = d.run(
+        "napfld",
+        &[
+            "--coef", "c.coef", "--input", "lab.csv", "--format", "report",
+        ],
+    );
+    assert!(o.code == 0, "{}", o.stderr);
+    let out = o.out();
+    // FTIME in the header is the record's last time.
+    assert_eq!(out.lines().nth(1).unwrap(), " 0.0 0.001 0.1 0.0");
+    assert_eq!(trace(out).len(), lab.len());
+}

@@ -7,10 +7,13 @@ use anyhow::{bail, Context, Result};
 use clap::{Parser, ValueEnum};
 use nap::cli::{main_with, parse_step, LinearUnits};
 use nap_core::nine::{Nine, CHANNEL_NAMES};
-use nap_core::{Arms, Vec6};
-use nap_io::channels::{read_channel, time_base, Channel, Quantity, TimeBase, DT_TOLERANCE};
-use nap_io::experimental::{ExperimentalReader, ExperimentalWriter, EXPERIMENTAL_NAMES};
-use nap_io::numbers::{fmt_f64, is_comment_or_blank, tokens};
+use nap_core::Arms;
+use nap_io::channels::{
+    looks_seven_column, read_channel, read_seven_column, time_base, Channel, ChannelSpec, Quantity,
+    TimeBase, DT_TOLERANCE,
+};
+use nap_io::experimental::ExperimentalWriter;
+use nap_io::numbers::fmt_f64;
 use nap_io::output::{display_name, read_input, Output};
 use std::collections::HashMap;
 use std::process::ExitCode;
@@ -133,45 +136,11 @@ fn parse_arms(s: &str) -> Result<Arms, String> {
     }
 }
 
-/// A channel as given on the command line: a whole file, or one linear
-/// column of a 7-column file.
-struct Spec<'a> {
-    path: &'a str,
-    /// Index into the 7-column row `t ax ay az wdotx wdoty wdotz`.
-    column: Option<usize>,
-}
-
-/// Splits `FILE:COL` when COL is a 7-column name; anything else is a path.
-fn spec(text: &str) -> Spec<'_> {
-    if let Some((path, col)) = text.rsplit_once(':') {
-        if let Some(i) = EXPERIMENTAL_NAMES.iter().position(|n| *n == col) {
-            return Spec {
-                path,
-                column: Some(i),
-            };
-        }
-    }
-    Spec {
-        path: text,
-        column: None,
-    }
-}
-
 /// One channel as loaded: its values as the file holds them (a 7-column
 /// column already in in/s^2) and, for a 7-column column, the times.
 struct Loaded {
     channel: Channel,
     times: Option<Vec<f64>>,
-}
-
-/// Whether the first data line of an ASCII file holds seven fields: a
-/// 7-column experimental file given without a column, which the channel
-/// reader would otherwise flatten into one channel.
-fn looks_seven_column(bytes: &[u8]) -> bool {
-    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(1 << 16)]);
-    text.lines()
-        .find(|l| !is_comment_or_blank(l))
-        .is_some_and(|l| tokens(l).count() == EXPERIMENTAL_NAMES.len())
 }
 
 /// Reads every channel, each file once (so that `-` can feed several
@@ -180,7 +149,7 @@ fn read_all(args: &Args) -> Result<Vec<Loaded>> {
     let mut files: HashMap<&str, Vec<u8>> = HashMap::new();
     let mut out = Vec::new();
     for (label, text) in labels().iter().zip(args.specs()) {
-        let s = spec(text);
+        let s = ChannelSpec::parse(text);
         let name = display_name(s.path, true);
         if !files.contains_key(s.path) {
             let bytes =
@@ -190,7 +159,7 @@ fn read_all(args: &Args) -> Result<Vec<Loaded>> {
         let bytes = &files[s.path];
         out.push(match s.column {
             None => {
-                if !bytes.starts_with(b"UDS-1992") && looks_seven_column(bytes) {
+                if looks_seven_column(bytes) {
                     bail!(
                         "{label}: {name} looks like a 7-column file (t ax ay az wdotx wdoty \
                          wdotz): give {name}:ax, {name}:ay or {name}:az"
@@ -201,39 +170,17 @@ fn read_all(args: &Args) -> Result<Vec<Loaded>> {
                     times: None,
                 }
             }
-            Some(i) => seven_column(bytes, &name, i, label)?,
+            Some(i) => {
+                let (channel, times) =
+                    read_seven_column(bytes, &name, i).with_context(|| label.clone())?;
+                Loaded {
+                    channel,
+                    times: Some(times),
+                }
+            }
         });
     }
     Ok(out)
-}
-
-/// Column `i` (ax, ay or az) of a 7-column file, with its t column.
-fn seven_column(bytes: &[u8], name: &str, i: usize, label: &str) -> Result<Loaded> {
-    if !(1..=3).contains(&i) {
-        bail!(
-            "{label}: {name}:{}: an accelerometer channel is a linear acceleration: \
-             give the column ax, ay or az",
-            EXPERIMENTAL_NAMES[i]
-        );
-    }
-    let rows = ExperimentalReader::new(bytes, name, 1.0)
-        .collect::<Result<Vec<(f64, Vec6)>, _>>()
-        .with_context(|| label.to_string())?;
-    if rows.is_empty() {
-        bail!("{label}: {name}: no samples");
-    }
-    // Rows are `[wdotx wdoty wdotz ax ay az]`: ax is slot 3.
-    Ok(Loaded {
-        channel: Channel {
-            name: format!("{name}:{}", EXPERIMENTAL_NAMES[i]),
-            values: rows.iter().map(|(_, x)| x[2 + i]).collect(),
-            dt: None,
-            t0: None,
-            first_index: None,
-            units: None,
-        },
-        times: Some(rows.iter().map(|(t, _)| *t).collect()),
-    })
 }
 
 /// `--a0x` ... `--a3y`.

@@ -21,10 +21,12 @@
 //! sample 3 of a 0.0001 s record is at 0.0003 s, not 0.00030000000000000003.
 
 use crate::error::{quote, FormatError, ParseError};
-use crate::numbers::{parse_f64, tokens, LineReader};
+use crate::experimental::{ExperimentalReader, EXPERIMENTAL_NAMES};
+use crate::numbers::{is_comment_or_blank, parse_f64, tokens, LineReader};
 use crate::output::{display_name, open_input};
 use crate::uds::{read_uds, UdsError, UdsFile};
 use nap_core::constants::G;
+use nap_core::Vec6;
 use std::io::{BufRead, Read};
 use thiserror::Error;
 
@@ -189,6 +191,23 @@ impl Unit {
 /// An error reading a channel file or lining channels up.
 #[derive(Debug, Error)]
 pub enum ChannelError {
+    /// A 7-column file's column that is not a linear acceleration.
+    #[error(
+        "{name}:{column}: an accelerometer channel is a linear acceleration: give the \
+         column ax, ay or az"
+    )]
+    NotLinearColumn {
+        /// The file.
+        name: String,
+        /// The column asked for.
+        column: &'static str,
+    },
+    /// A 7-column file without samples.
+    #[error("{name}: no samples")]
+    NoSamples {
+        /// The file.
+        name: String,
+    },
     /// An ASCII channel that cannot be read (names `file:line`).
     #[error(transparent)]
     Format(#[from] FormatError),
@@ -989,5 +1008,121 @@ mod tests {
                 prop_assert_eq!(a.to_bits(), b.to_bits());
             }
         }
+    }
+}
+
+/// A channel argument: `FILE`, or `FILE:COL` for one column (`ax`, `ay`,
+/// `az`, ...) of a 7-column experimental file (nap9's `--a0x lab.txt:ax`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ChannelSpec<'a> {
+    /// The file (`-` for stdin).
+    pub path: &'a str,
+    /// Index into the 7-column row `t ax ay az wdotx wdoty wdotz`.
+    pub column: Option<usize>,
+}
+
+impl<'a> ChannelSpec<'a> {
+    /// Splits `FILE:COL` when COL is a 7-column name; anything else is a
+    /// path (a path may hold colons).
+    pub fn parse(text: &'a str) -> ChannelSpec<'a> {
+        if let Some((path, col)) = text.rsplit_once(':') {
+            if let Some(i) = EXPERIMENTAL_NAMES.iter().position(|n| *n == col) {
+                return ChannelSpec {
+                    path,
+                    column: Some(i),
+                };
+            }
+        }
+        ChannelSpec {
+            path: text,
+            column: None,
+        }
+    }
+}
+
+/// Whether the first data line of an ASCII file holds seven fields: a
+/// 7-column experimental file, which read as a channel would be flattened
+/// into one long channel.
+pub fn looks_seven_column(bytes: &[u8]) -> bool {
+    if bytes.starts_with(UDS_TAG) {
+        return false;
+    }
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(1 << 16)]);
+    text.lines()
+        .find(|l| !is_comment_or_blank(l))
+        .is_some_and(|l| tokens(l).count() == EXPERIMENTAL_NAMES.len())
+}
+
+/// Column `column` (1, 2 or 3: ax, ay, az, in/s^2) of a 7-column file as a
+/// channel, with the file's t column.
+pub fn read_seven_column(
+    bytes: &[u8],
+    name: &str,
+    column: usize,
+) -> Result<(Channel, Vec<f64>), ChannelError> {
+    if !(1..=3).contains(&column) {
+        return Err(ChannelError::NotLinearColumn {
+            name: name.to_string(),
+            column: EXPERIMENTAL_NAMES[column.min(EXPERIMENTAL_NAMES.len() - 1)],
+        });
+    }
+    let rows =
+        ExperimentalReader::new(bytes, name, 1.0).collect::<Result<Vec<(f64, Vec6)>, _>>()?;
+    if rows.is_empty() {
+        return Err(ChannelError::NoSamples {
+            name: name.to_string(),
+        });
+    }
+    // Rows are `[wdotx wdoty wdotz ax ay az]`: ax is slot 3.
+    let channel = Channel {
+        name: format!("{name}:{}", EXPERIMENTAL_NAMES[column]),
+        values: rows.iter().map(|(_, x)| x[2 + column]).collect(),
+        dt: None,
+        t0: None,
+        first_index: None,
+        units: None,
+    };
+    Ok((channel, rows.iter().map(|(t, _)| *t).collect()))
+}
+
+#[cfg(test)]
+mod seven_column_tests {
+    use super::*;
+
+    #[test]
+    fn a_spec_names_a_column_only_with_a_known_suffix() {
+        assert_eq!(
+            ChannelSpec::parse("lab.txt:ay"),
+            ChannelSpec {
+                path: "lab.txt",
+                column: Some(2)
+            }
+        );
+        assert_eq!(
+            ChannelSpec::parse("C:dir:file.txt"),
+            ChannelSpec {
+                path: "C:dir:file.txt",
+                column: None
+            }
+        );
+    }
+
+    #[test]
+    fn a_column_of_a_7_column_file_reads_with_its_times() {
+        let text = b"# t ax ay az wdotx wdoty wdotz\n0 1 2 3 4 5 6\n0.5 7 8 9 10 11 12\n";
+        assert!(looks_seven_column(text));
+        let (c, t) = read_seven_column(text, "s.txt", 2).unwrap();
+        assert_eq!(c.values, vec![2.0, 8.0]);
+        assert_eq!(t, vec![0.0, 0.5]);
+        assert_eq!(c.name, "s.txt:ay");
+        let e = read_seven_column(text, "s.txt", 4).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("s.txt:wdotx: an accelerometer channel"),
+            "{e}"
+        );
+        let e = read_seven_column(b"# nothing\n", "e.txt", 1).unwrap_err();
+        assert_eq!(e.to_string(), "e.txt: no samples");
+        assert!(!looks_seven_column(b"1 2 3\n4 5 6\n"));
     }
 }

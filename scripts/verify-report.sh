@@ -138,18 +138,23 @@ M, T and R below (docs/DEVIATIONS.md). Residuals in g.
 | peak M (rad/s²) | duration T (s) | samples/s R | report: K M² T / R | ours, Euler | ours, RK4 |
 |---|---|---|---|---|---|
 RATE
-c=$(coef "$E/ERTERM009.DAT")
+# rate_row MATRIX K M T R: one row of a sample-rate table, equal
+# half-sines of peak M and duration T about all three axes at R samples/s.
+rate_row() {
+  local m="$1" k="$2" M="$3" T="$4" R="$5" dt law el rl
+  dt=$(awk -v r="$R" 'BEGIN { printf "%.17g", 1 / r }')
+  "$bin/naplab" --errors "$E/$m.DAT" --wdot-x "halfsine:$M,$T" --wdot-y "halfsine:$M,$T" \
+    --wdot-z "halfsine:$M,$T" --dt "$dt" --end "$T" -o "$work/rate.csv"
+  read -r _ el <<<"$(residual "$work/rate.csv" "$(coef "$E/$m.DAT")" euler)"
+  read -r _ rl <<<"$(residual "$work/rate.csv" "$(coef "$E/$m.DAT")" rk4)"
+  law=$(awk -v k="$k" -v m="$M" -v t="$T" -v r="$R" 'BEGIN { printf "%.3g", k * m * m * t / r }')
+  printf '| %s | %s | %s | %s | %s | %s |\n' "$M" "$T" "$R" "$law" "$el" "$rl"
+}
+
 for M in 20000 10000; do
   for T in 0.1 0.075 0.05; do
     for R in 1000 2000 4000 8000 16000; do
-      dt=$(awk -v r="$R" 'BEGIN { printf "%.17g", 1 / r }')
-      lab="$work/rate.csv"
-      "$bin/naplab" --errors "$E/ERTERM009.DAT" --wdot-x "halfsine:$M,$T" --wdot-y "halfsine:$M,$T" \
-        --wdot-z "halfsine:$M,$T" --dt "$dt" --end "$T" -o "$lab"
-      read -r _ el <<<"$(residual "$lab" "$c" euler)"
-      read -r _ rl <<<"$(residual "$lab" "$c" rk4)"
-      k=$(awk -v m="$M" -v t="$T" -v r="$R" 'BEGIN { printf "%.3g", 7.2e-4 * m * m * t / r }')
-      printf '| %s | %s | %s | %s | %s | %s |\n' "$M" "$T" "$R" "$k" "$el" "$rl"
+      rate_row ERTERM009 7.2e-4 "$M" "$T" "$R"
     done
   done
 done
@@ -161,18 +166,9 @@ VRTC head (Section 6.1.2, Figures 60-61): ERTERM010, the report's K = 5.08e-4.
 | peak M (rad/s²) | duration T (s) | samples/s R | report: K M² T / R | ours, Euler | ours, RK4 |
 |---|---|---|---|---|---|
 VRTC
-c=$(coef "$E/ERTERM010.DAT")
 for M in 20000 10000; do
   for R in 1000 4000 16000; do
-    T=0.1
-    dt=$(awk -v r="$R" 'BEGIN { printf "%.17g", 1 / r }')
-    lab="$work/vrtc.csv"
-    "$bin/naplab" --errors "$E/ERTERM010.DAT" --wdot-x "halfsine:$M,$T" --wdot-y "halfsine:$M,$T" \
-      --wdot-z "halfsine:$M,$T" --dt "$dt" --end "$T" -o "$lab"
-    read -r _ el <<<"$(residual "$lab" "$c" euler)"
-    read -r _ rl <<<"$(residual "$lab" "$c" rk4)"
-    k=$(awk -v m="$M" -v t="$T" -v r="$R" 'BEGIN { printf "%.3g", 5.08e-4 * m * m * t / r }')
-    printf '| %s | %s | %s | %s | %s | %s |\n' "$M" "$T" "$R" "$k" "$el" "$rl"
+    rate_row ERTERM010 5.08e-4 "$M" 0.1 "$R"
   done
 done
 

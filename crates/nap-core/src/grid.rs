@@ -191,6 +191,18 @@ mod tests {
     }
 
     #[test]
+    fn an_end_within_a_thousandth_of_a_step_counts() {
+        // DESIGN: "an end within dt/1000 of a step counts".
+        assert_eq!(TimeGrid::new(0.0, 0.1 - 5e-7, 0.001).unwrap().steps, 100);
+        assert_eq!(TimeGrid::new(0.0, 0.1 + 5e-7, 0.001).unwrap().steps, 100);
+        assert_eq!(TimeGrid::new(0.0, 0.1 - 2e-6, 0.001).unwrap().steps, 99);
+        assert_eq!(TimeGrid::new(0.0, 0.0, 0.001).unwrap().len(), 1);
+        assert!(TimeGrid::new(0.0, -1.0, 0.001).is_err());
+        assert!(TimeGrid::new(0.0, 1.0, 0.0).is_err());
+        assert!(TimeGrid::new(0.0, 1.0, f64::NAN).is_err());
+    }
+
+    #[test]
     fn awkward_steps_fall_back_to_the_product() {
         let dt = std::f64::consts::PI * 1e-3;
         let g = TimeGrid::new(0.0, 1.0, dt).unwrap();

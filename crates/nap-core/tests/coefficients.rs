@@ -5,7 +5,7 @@
 mod common;
 
 use approx::assert_relative_eq;
-use common::{figure_2_2, package_outputs, sensor_outputs, Rng};
+use common::{figure_2_2, kinematic_coefficients, package_outputs, sensor_outputs, Rng};
 use nap_core::constants::G;
 use nap_core::{Coefficients, ErrorTerms, Model, SystemMatrices, Vec3, Vec6};
 
@@ -381,4 +381,34 @@ fn equal_arms_given_as_three_give_identical_results() {
     let a = Coefficients::from_error_terms(&t, Model::Exact);
     t.arms = nap_core::Arms([1.5, 1.5, 1.5]);
     assert_eq!(a, Coefficients::from_error_terms(&t, Model::Exact));
+}
+
+/// Every one of the 63 error terms alone, on equal and unequal arms: each
+/// of the 78 coefficients it moves, by the amount and sign the simulated
+/// sensors show, and no other (the first-order and exact models agree on a
+/// single term, so this is Figure 2-2 repaired, term by term).
+#[test]
+fn each_error_term_alone_moves_exactly_the_coefficients_kinematics_says() {
+    for arms in [[1.5; 3], [1.2, 1.9, 2.4]] {
+        for row in 0..9 {
+            for col in 0..7 {
+                let mut t = ErrorTerms::perfect(1.5);
+                t.arms = nap_core::Arms(arms);
+                t.rows[row][col] = if col == 0 { 3.0 } else { 0.07 };
+                let expected = kinematic_coefficients(&t);
+                for m in [Model::Exact, Model::FirstOrder] {
+                    let got = Coefficients::from_error_terms(&t, m);
+                    for (c, (g, e)) in got.rows.iter().zip(&expected).enumerate() {
+                        for (k, (g, e)) in g.iter().zip(e).enumerate() {
+                            assert!(
+                                (g - e).abs() <= 1e-14,
+                                "row {row} col {col} {m:?}: {} = {g}, kinematics {e}",
+                                Coefficients::name(nap_core::Channel::ALL[c], k)
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

@@ -59,6 +59,40 @@ pub fn parse_erterm(text: &str) -> ErrorTerms {
     t
 }
 
+/// The 78 coefficients measured on the simulated sensors: the package's
+/// outputs for unit motions (each regressor alone), less the truth. Exact
+/// for the exact model, since the outputs are linear in the regressors.
+pub fn kinematic_coefficients(t: &ErrorTerms) -> [[f64; 13]; 6] {
+    let z = Vec3::zeros();
+    let out = |a0: Vec3, wdot: Vec3, w: Vec3| package_outputs(t, &sensor_outputs(t, a0, wdot, w));
+    let base = out(z, z, z);
+    let unit = |k: usize| {
+        let mut u = Vec3::zeros();
+        u[k] = 1.0;
+        u
+    };
+    let mut c = [[0.0; 13]; 6];
+    let mut sq = [Vec6::zeros(); 3];
+    for k in 0..3 {
+        let wd = out(z, unit(k), z) - base;
+        let a = out(unit(k), z, z) - base;
+        sq[k] = out(z, z, unit(k)) - base;
+        for ch in 0..6 {
+            c[ch][0] = base[ch];
+            c[ch][1 + k] = wd[ch] - if ch == k { 1.0 } else { 0.0 };
+            c[ch][10 + k] = a[ch] - if ch == 3 + k { 1.0 } else { 0.0 };
+            c[ch][4 + k] = sq[k][ch];
+        }
+    }
+    for (n, (a, b)) in [(0, 1), (0, 2), (1, 2)].into_iter().enumerate() {
+        let both = out(z, z, unit(a) + unit(b)) - base;
+        for ch in 0..6 {
+            c[ch][7 + n] = both[ch] - sq[a][ch] - sq[b][ch];
+        }
+    }
+    c
+}
+
 /// A small deterministic generator (xorshift) so tests need no extra crate.
 pub struct Rng(pub u64);
 

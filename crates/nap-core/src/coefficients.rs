@@ -55,18 +55,6 @@ pub enum Model {
     Report,
 }
 
-impl Model {
-    /// Parses `exact`, `first-order` or `report`.
-    pub fn parse(s: &str) -> Option<Model> {
-        match s {
-            "exact" => Some(Model::Exact),
-            "first-order" => Some(Model::FirstOrder),
-            "report" => Some(Model::Report),
-            _ => None,
-        }
-    }
-}
-
 /// The six output channels of the laboratory equations, in the order of
 /// Figure 3 (angular x, y, z, linear x, y, z).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -35,16 +35,6 @@ impl Interp {
             Interp::Quintic => 6,
         }
     }
-
-    /// Parses `linear`, `cubic` or `quintic`.
-    pub fn parse(s: &str) -> Option<Interp> {
-        match s {
-            "linear" => Some(Interp::Linear),
-            "cubic" => Some(Interp::Cubic),
-            "quintic" => Some(Interp::Quintic),
-            _ => None,
-        }
-    }
 }
 
 /// Why a sampled record cannot give a value.

@@ -45,18 +45,6 @@ pub enum Method {
     Rk4Frozen,
 }
 
-impl Method {
-    /// Parses `rk4`, `euler` or `rk4-frozen`.
-    pub fn parse(s: &str) -> Option<Method> {
-        match s {
-            "rk4" => Some(Method::Rk4),
-            "euler" => Some(Method::Euler),
-            "rk4-frozen" => Some(Method::Rk4Frozen),
-            _ => None,
-        }
-    }
-}
-
 /// What a model does at one instant: the rate of the angular velocity and
 /// the trace sample, from the signal's six values and the angular velocity.
 pub trait Plant {

@@ -148,16 +148,6 @@ impl FieldMatrices {
     pub fn correct(&self, m: &Vec6, w: &Vec3) -> Vec6 {
         self.c * m - self.d * omega_products(w) - self.e
     }
-
-    /// Only the angular rows of [`FieldMatrices::correct`]: the right-hand
-    /// side of the field model's angular-velocity equation.
-    #[inline]
-    pub fn angular(&self, m: &Vec6, w: &Vec3) -> Vec3 {
-        let p = omega_products(w);
-        let c = self.c.fixed_rows::<3>(0);
-        let d = self.d.fixed_rows::<3>(0);
-        c * m - d * p - self.e.fixed_rows::<3>(0)
-    }
 }
 
 /// The matrix 1-norm (largest column sum of absolute values).

@@ -1,9 +1,10 @@
 //! Streaming a long record through helper threads, so that it runs at the
-//! speed of its slowest stage rather than the sum of all of them: one thread
-//! reads and parses the input ahead of the consumer ([`ReadAhead`]); worker
-//! threads format the output and one more writes it, in order
-//! ([`ParallelWrite`]). napfld runs its model on the main thread between the
-//! two.
+//! speed of its slowest stage rather than the sum of all of them: the input
+//! is read in chunks cut at newlines and parsed on worker threads, in order
+//! ([`ParallelParse`]), or by one thread ahead of the consumer
+//! ([`ReadAhead`]); worker threads format the output and one more writes it,
+//! in order ([`ParallelWrite`]). napfld runs its model on the main thread
+//! between the two.
 //!
 //! Items travel in batches over bounded channels, so memory stays bounded (a
 //! few batches) whatever the record's length, and order is kept. Errors are
@@ -23,7 +24,7 @@
 //! its next batch or with the process.
 
 use std::collections::BTreeMap;
-use std::io::{self, Write};
+use std::io::{self, Read, Write};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::{Builder, JoinHandle};
@@ -168,6 +169,206 @@ fn cannot_start(e: io::Error) -> io::Error {
     io::Error::new(e.kind(), format!("cannot start a thread: {e}"))
 }
 
+/// Bytes of input per chunk handed to a parser: large enough that a chunk
+/// holds a thousand rows (the channel and thread costs vanish), small enough
+/// that the chunks in flight stay in cache.
+pub const CHUNK: usize = 1 << 18;
+
+/// How the last line of a [`Chunk`] ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChunkEnd {
+    /// With a newline, as every line before it does.
+    Newline,
+    /// At the end of the input, without a newline (or the chunk is empty).
+    Eof,
+    /// Not at all: the line is longer than the `max_line` bytes asked for,
+    /// and the chunk holds its first `max_line + 1` bytes. Nothing follows.
+    Overlong,
+}
+
+/// A piece of the input: whole lines, the first of them starting where the
+/// previous chunk's last line ended.
+#[derive(Debug)]
+pub struct Chunk {
+    /// The bytes, straight from the reads.
+    pub bytes: Vec<u8>,
+    /// How its last line ends.
+    pub end: ChunkEnd,
+}
+
+/// A chunk's parse in the making: the parser's answer arrives here.
+type Slot<P> = io::Result<Receiver<P>>;
+
+/// An input read in chunks cut after a newline, each parsed on one of a few
+/// worker threads, the results delivered in the input's order: so that
+/// parsing, the costly part of reading a text record, runs on as many cores
+/// as are free.
+///
+/// One thread reads the input straight into chunk buffers of about
+/// [`CHUNK`] bytes and hands each, with a one-shot reply channel, to the
+/// workers; the reply channels go to the consumer in order, so no result
+/// waits in a reordering buffer. Bounded channels keep a few chunks in
+/// flight. A read error ends the stream after the chunks before it.
+/// Dropped early, its threads stop when they next find the consumer gone.
+pub struct ParallelParse<P> {
+    order: Receiver<Slot<P>>,
+    threads: Vec<JoinHandle<()>>,
+}
+
+impl<P: Send + 'static> ParallelParse<P> {
+    /// Starts reading `r` (already past any header) with `workers` parsers,
+    /// each with its own state from `make`, parsing a chunk with `parse`. A
+    /// line longer than `max_line` bytes ends the input with an
+    /// [`ChunkEnd::Overlong`] chunk (the parser says what that means). A
+    /// thread that cannot be started is an error; the threads started before
+    /// it end (their channels close) and are joined.
+    pub fn spawn<R, S, M, F>(
+        r: R,
+        max_line: usize,
+        workers: usize,
+        make: M,
+        parse: F,
+    ) -> io::Result<ParallelParse<P>>
+    where
+        R: Read + Send + 'static,
+        S: 'static,
+        M: Fn() -> S + Send + Sync + 'static,
+        F: Fn(&mut S, Chunk) -> P + Send + Sync + 'static,
+    {
+        let workers = workers.max(1);
+        let (order_tx, order) = sync_channel::<Slot<P>>(DEPTH * workers);
+        let (work_tx, work_rx) = sync_channel::<(Chunk, SyncSender<P>)>(workers);
+        let work_rx = Arc::new(Mutex::new(work_rx));
+        let (make, parse) = (Arc::new(make), Arc::new(parse));
+        let mut started = ParallelParse {
+            order,
+            threads: Vec::new(),
+        };
+        for _ in 0..workers {
+            let (work_rx, make, parse) = (work_rx.clone(), make.clone(), parse.clone());
+            let worker = thread("nap-parse").spawn(move || {
+                let mut state = make();
+                loop {
+                    // The lock is held only to take the next chunk; a
+                    // poisoned lock means another worker panicked.
+                    let next = match work_rx.lock() {
+                        Ok(rx) => rx.recv(),
+                        Err(_) => return,
+                    };
+                    let Ok((chunk, reply)) = next else { return };
+                    // The consumer may have gone: nobody wants it then.
+                    let _unused = reply.send(parse(&mut state, chunk));
+                }
+            });
+            match worker {
+                Ok(h) => started.threads.push(h),
+                Err(e) => {
+                    // Closing the work channel ends the workers started.
+                    drop(work_tx);
+                    started.join();
+                    return Err(cannot_start(e));
+                }
+            }
+        }
+        let reader = thread("nap-read").spawn(move || {
+            read_chunks(r, max_line, |chunk| {
+                let (reply, answer) = sync_channel(1);
+                order_tx.send(Ok(answer)).is_ok() && work_tx.send((chunk, reply)).is_ok()
+            })
+            .unwrap_or_else(|e| {
+                // Delivered after the chunks before it; if the consumer has
+                // gone, nobody wants it.
+                let _unused = order_tx.send(Err(e));
+            });
+        });
+        match reader {
+            Ok(h) => started.threads.push(h),
+            Err(e) => {
+                // The closure, and with it the work channel, is dropped:
+                // the workers end.
+                started.join();
+                return Err(cannot_start(e));
+            }
+        }
+        Ok(started)
+    }
+}
+
+/// Reads `r` into chunks cut after their last newline and gives each to
+/// `send` until it returns false or the input ends.
+fn read_chunks<R: Read>(
+    mut r: R,
+    max_line: usize,
+    mut send: impl FnMut(Chunk) -> bool,
+) -> io::Result<()> {
+    let mut carry: Vec<u8> = Vec::new();
+    loop {
+        let mut bytes = Vec::with_capacity(CHUNK.max(carry.len() * 2));
+        bytes.append(&mut carry);
+        let end = loop {
+            if bytes.len() == bytes.capacity() {
+                bytes.reserve(bytes.len());
+            }
+            let want = bytes.capacity() - bytes.len();
+            let before = bytes.len();
+            let got = (&mut r).take(want as u64).read_to_end(&mut bytes)?;
+            if let Some(i) = bytes[before..].iter().rposition(|&b| b == b'\n') {
+                carry.extend_from_slice(&bytes[before + i + 1..]);
+                bytes.truncate(before + i + 1);
+                break ChunkEnd::Newline;
+            }
+            if got == 0 {
+                break ChunkEnd::Eof;
+            }
+            // No newline yet: the chunk is one unfinished line so far (the
+            // carry never holds a newline).
+            if bytes.len() > max_line {
+                bytes.truncate(max_line + 1);
+                break ChunkEnd::Overlong;
+            }
+        };
+        if (end == ChunkEnd::Eof && bytes.is_empty()) || !send(Chunk { bytes, end }) {
+            return Ok(());
+        }
+        if end != ChunkEnd::Newline {
+            return Ok(());
+        }
+    }
+}
+
+impl<P> Iterator for ParallelParse<P> {
+    type Item = io::Result<P>;
+    fn next(&mut self) -> Option<io::Result<P>> {
+        match self.order.recv() {
+            Ok(Ok(answer)) => match answer.recv() {
+                Ok(p) => Some(Ok(p)),
+                // Its worker died before answering: it panicked.
+                Err(_) => {
+                    self.join();
+                    Some(Err(io::Error::other("a parser thread stopped")))
+                }
+            },
+            Ok(Err(e)) => Some(Err(e)),
+            Err(_) => {
+                self.join();
+                None
+            }
+        }
+    }
+}
+
+impl<P> ParallelParse<P> {
+    /// Waits for the threads once the stream has ended; re-raises a panic
+    /// (they cannot panic on input: the parsers return errors).
+    fn join(&mut self) {
+        for h in self.threads.drain(..) {
+            if let Err(p) = h.join() {
+                std::panic::resume_unwind(p);
+            }
+        }
+    }
+}
+
 /// A batch's place in the stream and its items (or bytes).
 type Numbered<X> = (u64, X);
 
@@ -262,6 +463,12 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
         started.writer = Some(writer.map_err(cannot_start)?);
         started.batch = Vec::with_capacity(BATCH);
         Ok(started)
+    }
+
+    /// True when the next item starts a batch (a worker formats it without
+    /// the items before it).
+    pub fn at_batch_start(&self) -> bool {
+        self.batch.is_empty()
     }
 
     /// Queues one item.

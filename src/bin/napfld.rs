@@ -8,7 +8,7 @@ use nap::cli::{
     InterpArg, MethodArg, PulseArgs, RunFlags,
 };
 use nap_core::{field_run, Arms, FieldMatrices, SampleStream, TimeGrid, TraceSample, Vec6};
-use nap_io::input::measured_samples_ahead;
+use nap_io::input::{measured_samples_ahead, InputText};
 use nap_io::output::{create_output, display_name, RunFiles};
 use nap_io::reference::Reference;
 use nap_io::trace::{parallel_trace_writer, ReportHeader, TraceReader};
@@ -103,6 +103,7 @@ fn write_run(
     samples: impl Iterator<Item = Result<TraceSample>>,
     header: &ReportHeader,
     args: &Args,
+    text: Option<InputText>,
 ) -> Result<()> {
     let mut reference = match &args.reference {
         None => None,
@@ -113,6 +114,11 @@ fn write_run(
     };
     let out = create_output(args.output.as_deref())?;
     let mut sink = parallel_trace_writer(out, args.format.into(), header, FORMAT_THREADS)?;
+    if let Some(text) = text {
+        // The measured values pass through: their text is copied where it
+        // is what would be written.
+        sink.copy_text_of(text);
+    }
     for s in samples {
         let s = s?;
         if let Some(r) = reference.as_mut() {
@@ -149,16 +155,21 @@ fn run(args: Args) -> Result<()> {
         args.run.check_grid(&grid)?;
         let header = ReportHeader::new(start, dt, grid.t(grid.steps), Arms::equal(0.0));
         let run = field_run(fm, args.pulses.pulses(), grid, method, omega0);
-        return write_run(run.map(|s| s.map_err(anyhow::Error::from)), &header, &args);
+        let run = run.map(|s| s.map_err(anyhow::Error::from));
+        return write_run(run, &header, &args, None);
     };
     let name = display_name(path, true);
-    // Parsing runs on its own thread, ahead of the model.
-    let mut samples: Box<dyn Iterator<Item = Result<(f64, Vec6), CapError<FormatError>>>> =
-        Box::new(args.run.cap(measured_samples_ahead(path, &name), &name));
+    // Parsing runs on threads of its own, ahead of the model.
+    let mut input = measured_samples_ahead(path, &name)?;
     let mut end = args.run.end;
-    if end.is_none() && args.format == FormatArg::Report {
-        // The report layout states FTIME before the first sample; to know it
-        // the record is read whole (csv output streams).
+    // The report layout states FTIME before the first sample; to know it
+    // the record is read whole (csv output streams), and its text is not
+    // kept.
+    let whole = end.is_none() && args.format == FormatArg::Report;
+    let text = (!whole).then(|| input.text());
+    let mut samples: Box<dyn Iterator<Item = Result<(f64, Vec6), CapError<FormatError>>>> =
+        Box::new(args.run.cap(input, &name));
+    if whole {
         let all = samples.collect::<Result<Vec<_>, _>>()?;
         end = all.last().map(|s| s.0);
         samples = Box::new(all.into_iter().map(Ok));
@@ -188,6 +199,7 @@ fn run(args: Args) -> Result<()> {
         run.map(|s| s.map_err(|e| stream_error(&name, e))),
         &header,
         &args,
+        text,
     )
 }
 

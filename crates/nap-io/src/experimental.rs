@@ -49,6 +49,17 @@ impl<R: BufRead> ExperimentalReader<R> {
         }
     }
 
+    /// The line reader, positioned after the last sample read: to read the
+    /// rest another way ([`crate::rows`]).
+    pub(crate) fn into_lines(self) -> LineReader<R> {
+        self.lines
+    }
+
+    /// The line of the last sample read (0 before the first).
+    pub fn line_number(&self) -> u64 {
+        self.lines.line_number()
+    }
+
     fn read(&mut self) -> Result<Option<(f64, Vec6)>, FormatError> {
         if !self.lines.next_data_line()? {
             return Ok(None);

@@ -5,17 +5,24 @@
 //! [`crate::detect()`] tells which from the first data line; the trace is
 //! then read by [`crate::trace`], the 7-column file by
 //! [`crate::experimental`], and either gives the model its `(t, Vec6)`
-//! samples ([`measured_samples`], [`true_samples`]).
+//! samples ([`measured_samples`], [`true_samples`]). napfld's input
+//! ([`measured_samples_ahead`]) is read on helper threads, csv traces and
+//! 7-column files a chunk at a time on several ([`crate::rows`]).
 
 use crate::detect::{detect, FileKind};
 use crate::error::{FormatError, ParseError};
 use crate::experimental::ExperimentalReader;
-use crate::numbers::LineReader;
-use crate::output::open_input;
-use crate::pipeline::ReadAhead;
-use crate::trace::{RawTraceReader, TraceReader};
+use crate::numbers::{LineReader, MAX_LINE};
+use crate::output::open_input_send;
+use crate::pipeline::{ParallelParse, ReadAhead};
+use crate::rows::{parse_chunk, Layout, Rows};
+use crate::trace::{sample_from_file_values, RawTraceReader, TraceFormat, TraceReader};
 use nap_core::Vec6;
+use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::io::BufRead;
+use std::rc::Rc;
+use std::sync::Arc;
 
 /// A stream of `(t, [wdotx wdoty wdotz ax ay az])` samples, angular in
 /// rad/s^2 and linear in in/s^2: what a model consumes.
@@ -39,8 +46,7 @@ fn samples<'a, R: BufRead + 'a>(
     let mut lines = LineReader::new(r, name);
     if !lines.next_data_line()? {
         return Err(lines.error(ParseError::UnexpectedEof {
-            expected: "an input: a trace, or rows of 7 numbers (t ax ay az wdotx wdoty wdotz)"
-                .into(),
+            expected: NO_INPUT.into(),
         }));
     }
     let kind = detect(lines.text().as_bytes());
@@ -74,15 +80,258 @@ pub fn measured_samples<'a, R: BufRead + 'a>(
     samples(r, name, linear_scale, Group::Measured)
 }
 
+/// Threads that parse napfld's input, a chunk each: with the model's
+/// thread and the formatters', enough to keep two cores busy.
+pub const PARSE_THREADS: usize = 2;
+
 /// [`measured_samples`] of the file at `path` (`-` is stdin, named `name`
-/// in messages), read and parsed on a thread of their own ahead of the
-/// caller ([`ReadAhead`]): napfld's input.
-pub fn measured_samples_ahead(path: &str, name: &str) -> ReadAhead<(f64, Vec6), FormatError> {
-    let (path, name) = (path.to_string(), name.to_string());
-    ReadAhead::spawn(move || {
-        let r = open_input(&path).map_err(|e| FormatError::io(&name, e))?;
-        Ok(measured_samples(r, &name, 1.0)?.1)
+/// in messages), read and parsed on threads of their own ahead of the
+/// caller: napfld's input. The header is read here (its errors are this
+/// call's); the samples stream through [`MeasuredInput`].
+pub fn measured_samples_ahead(path: &str, name: &str) -> Result<MeasuredInput, FormatError> {
+    let r = open_input_send(path).map_err(|e| FormatError::io(name, e))?;
+    let mut lines = LineReader::new(r, name);
+    if !lines.next_data_line()? {
+        return Err(lines.error(ParseError::UnexpectedEof {
+            expected: NO_INPUT.into(),
+        }));
+    }
+    let kind = detect(lines.text().as_bytes());
+    lines.unread();
+    let source = match kind {
+        FileKind::Trace(TraceFormat::Csv) => {
+            let lines = RawTraceReader::from_lines(lines)?.into_lines();
+            Source::chunks(lines, Layout::Trace, None)?
+        }
+        FileKind::Trace(TraceFormat::Report) => {
+            // Four lines a sample: read line by line, on a thread ahead.
+            let mut raw = RawTraceReader::from_lines(lines)?;
+            let mut v = [0.0; 16];
+            let rows = std::iter::from_fn(move || match raw.read_values(&mut v) {
+                Ok(true) => Some(Ok((
+                    raw.time_line(),
+                    v[0],
+                    sample_from_file_values(&v).measured,
+                ))),
+                Ok(false) => None,
+                Err(e) => Some(Err(e)),
+            });
+            Source::Lines(ReadAhead::spawn(move || Ok(rows)))
+        }
+        // Anything else goes to the 7-column reader, which says precisely
+        // what is wrong with a line that is not a row of seven numbers. The
+        // first line, read already, is read its way; the rest in chunks.
+        _ => {
+            let mut seven = ExperimentalReader::from_lines(lines, 1.0);
+            let first = seven
+                .next()
+                .map(|r| r.map(|(t, m)| (seven.line_number(), t, m)));
+            match first {
+                Some(Ok(row)) => Source::chunks(
+                    seven.into_lines(),
+                    Layout::Seven { scale: 1.0 },
+                    Some(Ok(row)),
+                )?,
+                // An error or no sample: nothing more is read.
+                other => Source::Done(other),
+            }
+        }
+    };
+    Ok(MeasuredInput {
+        name: name.to_string(),
+        source,
+        text: None,
+        prev: None,
+        done: false,
     })
+}
+
+/// What an empty input was expected to be.
+const NO_INPUT: &str = "an input: a trace, or rows of 7 numbers (t ax ay az wdotx wdoty wdotz)";
+
+/// A sample with the line of its time.
+type Numbered = (u64, f64, Vec6);
+
+/// Chunks of the record a writer may still copy text from: the oldest is
+/// dropped beyond this many (the writer then formats those rows), so that a
+/// caller that reads the record whole first does not keep its text too.
+const MAX_TEXT_CHUNKS: usize = 64;
+
+/// The parsed chunks of napfld's input, in order, shared with the writer
+/// that copies their measured text ([`crate::trace::TraceSink`]): see
+/// [`MeasuredInput::text`]. Both ends live on the caller's thread.
+#[derive(Clone, Default)]
+pub struct InputText(Rc<RefCell<VecDeque<Arc<Rows>>>>);
+
+impl InputText {
+    fn push(&self, rows: &Arc<Rows>) {
+        let mut q = self.0.borrow_mut();
+        if q.len() == MAX_TEXT_CHUNKS {
+            q.pop_front();
+        }
+        q.push_back(rows.clone());
+    }
+
+    /// The oldest chunk not yet taken.
+    pub(crate) fn pop(&self) -> Option<Arc<Rows>> {
+        self.0.borrow_mut().pop_front()
+    }
+}
+
+/// Where [`MeasuredInput`]'s samples come from.
+enum Source {
+    /// Chunks parsed on worker threads, in order: `first` before them, then
+    /// the rows of the current chunk, then its error if it had one.
+    Chunks {
+        first: Option<Result<Numbered, FormatError>>,
+        chunks: ParallelParse<Rows>,
+        /// The current chunk and its next row.
+        rows: Option<Arc<Rows>>,
+        next: usize,
+        /// Lines before the current chunk.
+        base: u64,
+        error: Option<(u64, ParseError)>,
+    },
+    /// The report layout, line by line on one thread.
+    Lines(ReadAhead<Numbered, FormatError>),
+    /// A record decided already: its one sample or error, or nothing.
+    Done(Option<Result<Numbered, FormatError>>),
+}
+
+impl Source {
+    /// The rest of `lines` (whose line `n` is the last one read) in chunks.
+    fn chunks<R: BufRead + Send + 'static>(
+        lines: LineReader<R>,
+        layout: Layout,
+        first: Option<Result<Numbered, FormatError>>,
+    ) -> Result<Source, FormatError> {
+        let base = lines.line_number();
+        let name = lines.name().to_string();
+        let chunks = ParallelParse::spawn(
+            lines.into_inner(),
+            MAX_LINE,
+            PARSE_THREADS,
+            || (),
+            move |_, chunk| parse_chunk(layout, chunk),
+        )
+        .map_err(|e| FormatError::io(&name, e))?;
+        Ok(Source::Chunks {
+            first,
+            chunks,
+            rows: None,
+            next: 0,
+            base,
+            error: None,
+        })
+    }
+
+    /// The next sample; a chunk taken on the way goes to `text` too.
+    fn next(
+        &mut self,
+        name: &str,
+        text: Option<&InputText>,
+    ) -> Option<Result<Numbered, FormatError>> {
+        match self {
+            Source::Lines(r) => r.next(),
+            Source::Done(last) => last.take(),
+            Source::Chunks {
+                first,
+                chunks,
+                rows,
+                next,
+                base,
+                error,
+            } => {
+                if let Some(f) = first.take() {
+                    return Some(f);
+                }
+                loop {
+                    if let Some(c) = rows {
+                        if let Some(r) = c.rows.get(*next) {
+                            *next += 1;
+                            return Some(Ok((*base + u64::from(r.line), r.t, r.m)));
+                        }
+                        if let Some((line, kind)) = error.take() {
+                            return Some(Err(FormatError::parse(name, *base + line, kind)));
+                        }
+                        *base += c.lines;
+                    }
+                    match chunks.next()? {
+                        Err(e) => return Some(Err(FormatError::io(name, e))),
+                        Ok(mut c) => {
+                            *error = c.error.take();
+                            let c = Arc::new(c);
+                            if let Some(t) = text {
+                                t.push(&c);
+                            }
+                            *rows = Some(c);
+                            *next = 0;
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// napfld's measured record as `(t, [gdotx gdoty gdotz qdotx qdoty qdotz])`
+/// samples (see [`measured_samples`]), read ahead on helper threads
+/// ([`measured_samples_ahead`]), with the checks across rows the line
+/// readers make (time increases) applied here, in order: a chunk knows
+/// nothing of the row before it.
+pub struct MeasuredInput {
+    name: String,
+    source: Source,
+    text: Option<InputText>,
+    prev: Option<f64>,
+    done: bool,
+}
+
+impl MeasuredInput {
+    /// The record's text as it is read, for a writer that copies the
+    /// measured values' text where it is what it would print
+    /// ([`crate::trace::TraceSink::copy_text_of`]). Only the chunked
+    /// layouts (csv traces, 7-column files) give any. Not asked for, no
+    /// text is kept.
+    pub fn text(&mut self) -> InputText {
+        self.text.get_or_insert_with(InputText::default).clone()
+    }
+
+    /// Applies the checks across rows to the sample at `line`.
+    fn check(&mut self, line: u64, t: f64) -> Result<(), FormatError> {
+        if let Some(previous) = self.prev {
+            // Values are finite here, so `<=` is the exact negation of
+            // "increases".
+            if t <= previous {
+                return Err(FormatError::parse(
+                    &self.name,
+                    line,
+                    ParseError::TimeNotIncreasing { time: t, previous },
+                ));
+            }
+        }
+        self.prev = Some(t);
+        Ok(())
+    }
+}
+
+impl Iterator for MeasuredInput {
+    type Item = Result<(f64, Vec6), FormatError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let item = match self.source.next(&self.name, self.text.as_ref()) {
+            None => None,
+            Some(Err(e)) => Some(Err(e)),
+            Some(Ok((line, t, m))) => Some(self.check(line, t).map(|()| (t, m))),
+        };
+        if !matches!(item, Some(Ok(_))) {
+            self.done = true;
+        }
+        item
+    }
 }
 
 /// The true motion for the laboratory model (naplab `--input`): of a

@@ -31,6 +31,7 @@ pub mod numbers;
 pub mod output;
 pub mod pipeline;
 pub mod reference;
+pub(crate) mod rows;
 pub mod trace;
 pub mod uds;
 

@@ -220,6 +220,30 @@ pub fn write_f64(w: &mut impl Write, x: f64) -> io::Result<()> {
     w.write_all(ryu::Buffer::new().format(x).as_bytes())
 }
 
+/// Most bytes a shortest round-trip f64 takes (`-2.2250738585072014e-308`).
+const MAX_F64_LEN: usize = 24;
+
+/// Appends `x` in shortest round-trip form (the text of [`fmt_f64`]) to
+/// `out`, formatted in place: the writers' inner loop, where copying each
+/// number out of a [`ryu::Buffer`] cost a tenth of a trace's output.
+#[inline]
+pub fn push_f64(out: &mut Vec<u8>, x: f64) {
+    if !x.is_finite() {
+        out.extend_from_slice(ryu::Buffer::new().format(x).as_bytes());
+        return;
+    }
+    out.reserve(MAX_F64_LEN);
+    let len = out.len();
+    // SAFETY: `reserve` leaves room for at least MAX_F64_LEN bytes after
+    // `len`; ryu's `format64` writes at most 24 bytes there (its documented
+    // bound, for a finite `x`) and returns how many it wrote, all of them
+    // initialised ASCII, so the new length covers only written bytes.
+    unsafe {
+        let written = ryu::raw::format64(x, out.as_mut_ptr().add(len));
+        out.set_len(len + written);
+    }
+}
+
 /// Writes `values` separated by `sep` and ends the line.
 pub(crate) fn write_row(w: &mut impl Write, values: &[f64], sep: &str) -> io::Result<()> {
     let mut buf = ryu::Buffer::new();
@@ -297,6 +321,12 @@ impl<R: BufRead> LineReader<R> {
     /// an empty file).
     pub fn error(&self, kind: ParseError) -> FormatError {
         FormatError::parse(&self.name, self.line.max(1), kind)
+    }
+
+    /// The underlying reader, positioned just after the current line (any
+    /// pushed-back line is lost): to read the rest of the input another way.
+    pub fn into_inner(self) -> R {
+        self.r
     }
 
     /// Makes the next [`LineReader::next_line`] return the current line
@@ -468,6 +498,26 @@ mod tests {
     }
 
     #[test]
+    fn numbers_pushed_in_place_are_the_shortest_forms() {
+        let mut v = b"x".to_vec();
+        for x in [
+            1.0,
+            -0.0,
+            1e-7,
+            -2.2250738585072014e-308,
+            1.7976931348623157e308,
+            0.1,
+        ] {
+            v.clear();
+            push_f64(&mut v, x);
+            assert_eq!(v, fmt_f64(x).as_bytes());
+        }
+        v.clear();
+        push_f64(&mut v, f64::NAN);
+        assert_eq!(v, b"NaN");
+    }
+
+    #[test]
     fn comments() {
         assert!(is_comment_or_blank(""));
         assert!(is_comment_or_blank("  \t"));
@@ -545,6 +595,17 @@ mod tests {
             let s = fmt_f64(x);
             let y = parse_f64(&s).unwrap();
             prop_assert_eq!(x.to_bits(), y.to_bits(), "{}", s);
+        }
+
+        #[test]
+        fn pushed_numbers_are_the_shortest_forms(xs in prop::collection::vec(finite_f64(), 1..8)) {
+            let mut v = Vec::new();
+            let mut want = String::new();
+            for &x in &xs {
+                push_f64(&mut v, x);
+                want.push_str(&fmt_f64(x));
+            }
+            prop_assert_eq!(v, want.into_bytes());
         }
 
         #[test]

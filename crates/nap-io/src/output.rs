@@ -51,6 +51,11 @@ pub fn display_name(path: &str, stdin: bool) -> String {
 /// Opens `path` for reading (`-` is stdin). A directory is refused with a
 /// clear message rather than a read error later.
 pub fn open_input(path: &str) -> io::Result<Box<dyn BufRead>> {
+    Ok(open_input_send(path)? as Box<dyn BufRead>)
+}
+
+/// [`open_input`] for a reader that another thread reads.
+pub fn open_input_send(path: &str) -> io::Result<Box<dyn BufRead + Send>> {
     if path == "-" {
         return Ok(Box::new(BufReader::with_capacity(BUF, io::stdin())));
     }

@@ -32,11 +32,14 @@
 
 use crate::error::{quote, FormatError, ParseError};
 use crate::erterm::row_names;
-use crate::numbers::{non_finite, parse_numbers_into, parse_row, LineReader};
+use crate::input::InputText;
+use crate::numbers::{non_finite, parse_numbers_into, parse_row, push_f64, LineReader};
 use crate::pipeline::ParallelWrite;
+use crate::rows::{RowText, Rows};
 use nap_core::constants::G;
 use nap_core::{Arms, ErrorTerms, TimeGrid, TraceSample, Vec3, Vec6};
 use std::io::{self, BufRead, Write};
+use std::sync::Arc;
 
 /// The 16 parameter names in file order (the csv header, and conv's menu:
 /// index `i + 1` is `TRACE_NAMES[i]`).
@@ -171,7 +174,6 @@ pub struct TraceWriter<W: Write> {
     w: W,
     format: TraceFormat,
     line: Vec<u8>,
-    num: ryu::Buffer,
 }
 
 impl<W: Write> TraceWriter<W> {
@@ -190,7 +192,6 @@ impl<W: Write> TraceWriter<W> {
             w,
             format,
             line: Vec::with_capacity(512),
-            num: ryu::Buffer::new(),
         })
     }
 
@@ -202,7 +203,6 @@ impl<W: Write> TraceWriter<W> {
             w,
             format,
             line: Vec::with_capacity(512),
-            num: ryu::Buffer::new(),
         }
     }
 
@@ -226,35 +226,8 @@ impl<W: Write> TraceWriter<W> {
     /// units. A value that is not finite is refused (`InvalidData`): the
     /// readers would reject the file.
     pub fn write_values(&mut self, v: &[f64; 16]) -> io::Result<()> {
-        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-            return Err(non_finite(
-                &format!("{} at time {}", TRACE_NAMES[i], v[0]),
-                v[i],
-            ));
-        }
         self.line.clear();
-        match self.format {
-            TraceFormat::Csv => {
-                for (i, &x) in v.iter().enumerate() {
-                    if i > 0 {
-                        self.line.push(b',');
-                    }
-                    self.line
-                        .extend_from_slice(self.num.format_finite(x).as_bytes());
-                }
-                self.line.push(b'\n');
-            }
-            TraceFormat::Report => {
-                for (a, b) in GROUPS {
-                    for &x in &v[a..b] {
-                        self.line.push(b' ');
-                        self.line
-                            .extend_from_slice(self.num.format_finite(x).as_bytes());
-                    }
-                    self.line.push(b'\n');
-                }
-            }
-        }
+        push_values(self.format, v, None, &mut self.line)?;
         self.w.write_all(&self.line)
     }
 
@@ -265,28 +238,192 @@ impl<W: Write> TraceWriter<W> {
     }
 }
 
+/// Appends one sample given as its 16 values in file order and file units
+/// to `out`, in `format`'s layout. Where `text` (a chunk of napfld's input
+/// and a row of it) holds a kept token for a column, the token is copied:
+/// it is the text the number would be formatted as ([`crate::rows`]). A
+/// value that is not finite is refused (`InvalidData`): the readers would
+/// reject the file.
+#[inline]
+fn push_values(
+    format: TraceFormat,
+    v: &[f64; 16],
+    text: Option<(&[u8], &RowText)>,
+    out: &mut Vec<u8>,
+) -> io::Result<()> {
+    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+        return Err(non_finite(
+            &format!("{} at time {}", TRACE_NAMES[i], v[0]),
+            v[i],
+        ));
+    }
+    // The token of a file column: the time, then q* (m[3..6], tokens
+    // 4..=6) and gdot* (m[0..3], tokens 1..=3).
+    let cell = |out: &mut Vec<u8>, col: usize| {
+        let k = match col {
+            0 => Some(0),
+            10..=12 => Some(col - 6),
+            13..=15 => Some(col - 12),
+            _ => None,
+        };
+        match k.zip(text).and_then(|(k, (b, t))| t.token(b, k)) {
+            Some(token) => out.extend_from_slice(token),
+            None => push_f64(out, v[col]),
+        }
+    };
+    match format {
+        TraceFormat::Csv => {
+            cell(out, 0);
+            for &x in &v[1..10] {
+                out.push(b',');
+                push_f64(out, x);
+            }
+            match text.and_then(|(b, t)| t.tail(b)) {
+                Some(tail) => {
+                    out.push(b',');
+                    out.extend_from_slice(tail);
+                }
+                None => {
+                    for col in 10..16 {
+                        out.push(b',');
+                        cell(out, col);
+                    }
+                }
+            }
+            out.push(b'\n');
+        }
+        TraceFormat::Report => {
+            for (a, b) in GROUPS {
+                for col in a..b {
+                    out.push(b' ');
+                    cell(out, col);
+                }
+                out.push(b'\n');
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A sample on its way to a formatter, with the input row whose text it
+/// may copy: the chunk travels with the first row of a batch that uses it.
+pub struct TraceRow {
+    sample: TraceSample,
+    text: Option<(Option<Arc<Rows>>, u32)>,
+}
+
+/// A trace writer whose samples are formatted on worker threads and
+/// written in order ([`ParallelWrite`]): formatting a trace's numbers costs
+/// more than computing them. With [`TraceSink::copy_text_of`] it copies
+/// the text of napfld's input for the time and measured values a row
+/// carries through unchanged.
+pub struct TraceSink<W: Write + Send + 'static> {
+    out: ParallelWrite<TraceRow, W>,
+    text: Option<TextCursor>,
+}
+
+/// Where the writer stands in the input's chunks.
+struct TextCursor {
+    chunks: InputText,
+    chunk: Option<Arc<Rows>>,
+    next: usize,
+    /// The current chunk travels with the current batch already.
+    sent: bool,
+}
+
+impl TextCursor {
+    /// The row of the input that `s` carries through unchanged (its time
+    /// and measured values, bit for bit), if it has kept text; the chunk
+    /// goes along when the batch does not have it yet.
+    fn find(&mut self, s: &TraceSample, batch_start: bool) -> Option<(Option<Arc<Rows>>, u32)> {
+        loop {
+            if self.chunk.is_none() {
+                self.chunk = Some(self.chunks.pop()?);
+                self.next = 0;
+                self.sent = false;
+            }
+            let c = self.chunk.as_ref()?;
+            while c.rows.get(self.next).is_some_and(|r| r.t < s.time) {
+                self.next += 1;
+            }
+            let Some(r) = c.rows.get(self.next) else {
+                self.chunk = None;
+                continue;
+            };
+            let same = r.t.to_bits() == s.time.to_bits()
+                && r.m
+                    .iter()
+                    .zip(s.measured.iter())
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+            if !same || r.text.keep == 0 {
+                return None;
+            }
+            let send = batch_start || !self.sent;
+            self.sent = true;
+            return Some((send.then(|| c.clone()), u32::try_from(self.next).ok()?));
+        }
+    }
+}
+
+impl<W: Write + Send + 'static> TraceSink<W> {
+    /// Copies, from now on, the text of napfld's input `text` where a
+    /// sample carries an input row through unchanged.
+    pub fn copy_text_of(&mut self, text: InputText) {
+        self.text = Some(TextCursor {
+            chunks: text,
+            chunk: None,
+            next: 0,
+            sent: false,
+        });
+    }
+
+    /// Queues one sample.
+    pub fn write(&mut self, sample: TraceSample) -> io::Result<()> {
+        let batch_start = self.out.at_batch_start();
+        let text = self
+            .text
+            .as_mut()
+            .and_then(|t| t.find(&sample, batch_start));
+        self.out.write(TraceRow { sample, text })
+    }
+
+    /// Formats and writes what is left; returns the output.
+    pub fn finish(self) -> io::Result<W> {
+        self.out.finish()
+    }
+}
+
 /// A trace writer whose samples are formatted on `threads` worker threads
-/// and written in order ([`ParallelWrite`]): formatting a trace's numbers
-/// costs more than computing them. The layout's header is written at once.
+/// and written in order ([`TraceSink`]). The layout's header is written at
+/// once.
 pub fn parallel_trace_writer<W: Write + Send + 'static>(
     mut out: W,
     format: TraceFormat,
     header: &ReportHeader,
     threads: usize,
-) -> io::Result<ParallelWrite<TraceSample, W>> {
+) -> io::Result<TraceSink<W>> {
     TraceWriter::new(&mut out, format, header)?;
-    ParallelWrite::spawn(
+    let out = ParallelWrite::spawn(
         out,
         threads,
-        move || TraceWriter::body(Vec::new(), format),
-        |w, batch: &[TraceSample], bytes| {
-            // Format into the batch's buffer without copying it.
-            std::mem::swap(w.get_mut(), bytes);
-            let written = batch.iter().try_for_each(|s| w.write(s));
-            std::mem::swap(w.get_mut(), bytes);
-            written
+        || (),
+        move |_, batch: &[TraceRow], bytes| {
+            // Straight into the batch's buffer.
+            let mut chunk: Option<&Rows> = None;
+            for row in batch {
+                let text = row.text.as_ref().and_then(|(c, i)| {
+                    if let Some(c) = c {
+                        chunk = Some(c);
+                    }
+                    let c = chunk?;
+                    Some((&c.bytes[..], &c.rows.get(*i as usize)?.text))
+                });
+                push_values(format, &file_values(&row.sample), text, bytes)?;
+            }
+            Ok(())
         },
-    )
+    )?;
+    Ok(TraceSink { out, text: None })
 }
 
 /// The report layout's header block (NAPLABG FORMATs 360-420).
@@ -340,6 +477,8 @@ pub struct RawTraceReader<R> {
     format: TraceFormat,
     header: Option<ReportHeader>,
     prev: Option<f64>,
+    /// The line of the last sample's time.
+    time_line: u64,
     done: bool,
 }
 
@@ -382,8 +521,21 @@ impl<R: BufRead> RawTraceReader<R> {
             format,
             header,
             prev: None,
+            time_line: 0,
             done: false,
         })
+    }
+
+    /// The line reader, positioned after the header (or the last sample
+    /// read): to read the samples another way ([`crate::rows`]).
+    pub(crate) fn into_lines(self) -> LineReader<R> {
+        self.lines
+    }
+
+    /// The line of the last sample's time (its `TIME` line in the report
+    /// layout); 0 before the first.
+    pub fn time_line(&self) -> u64 {
+        self.time_line
     }
 
     /// The layout of the file.
@@ -451,6 +603,7 @@ impl<R: BufRead> RawTraceReader<R> {
     }
 
     fn check_time(&mut self, t: f64) -> Result<(), FormatError> {
+        self.time_line = self.lines.line_number();
         if let Some(previous) = self.prev {
             // Values are finite here, so `<=` is the exact negation of
             // "increases".

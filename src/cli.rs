@@ -6,10 +6,13 @@
 use anyhow::{anyhow, bail, Context, Result};
 use clap::{Args, ValueEnum};
 use nap_core::calib::Campaign;
+use nap_core::decimal::Short;
 use nap_core::{Arms, Interp, Method, Model, Pulse, PulseSet, TimeGrid, Vec3, Vec6};
 use nap_io::calib::{campaign_files, list_records, Listed};
 use nap_io::channels::{ChannelError, IntervalFrom};
+use nap_io::detect::FileKind;
 use nap_io::error::{FormatError, ParseError};
+use nap_io::input::Gap;
 use nap_io::numbers::fmt_f64;
 use nap_io::output::{display_name, open_input, RunFiles};
 use nap_io::reference::ReferenceError;
@@ -260,16 +263,26 @@ impl From<ModelArg> for Model {
     }
 }
 
-/// A sampled record's error as the user should see it: a reader's error
-/// already names its file and line; the stream's own (a time outside the
-/// record, say) gets the file's name.
-pub fn stream_error<E>(name: &str, e: nap_core::StreamError<E>) -> anyhow::Error
+/// A model input's error as the user sees it (napfld's and naplab's
+/// `--input` at `path`): a reader's error names its file and line, and says
+/// which tool reads the file when it is of another kind ([`wrong_tool`]);
+/// a time outside the record names the record's first or last sample and
+/// the flag that keeps the run inside it.
+pub fn record_error<E>(path: &str, e: nap_core::StreamError<E>) -> anyhow::Error
 where
     E: std::error::Error + Send + Sync + 'static,
 {
+    use nap_core::StreamError;
+    let name = display_name(path, true);
     match e {
-        nap_core::StreamError::Source(inner) => anyhow::Error::new(inner),
-        other => anyhow::anyhow!("{name}: {other}"),
+        StreamError::Source(inner) => wrong_tool(anyhow::Error::new(inner), path, model_input),
+        StreamError::OutOfRange { t, first, .. } if t < first => {
+            anyhow!("{name}: {e}; give --start {} or later", Short(first))
+        }
+        StreamError::OutOfRange {
+            last: Some(last), ..
+        } => anyhow!("{name}: {e}; give --end {} or earlier", Short(last)),
+        other => anyhow!("{name}: {other}"),
     }
 }
 
@@ -570,11 +583,42 @@ impl<E: std::error::Error> std::error::Error for CapError<E> {
 /// [`RunFlags`] states each tool's own defaults that way. Exits as clap
 /// does on a usage error or `--help`.
 pub fn parse_with_help<A: clap::Parser>(help: &[(&'static str, &'static str)]) -> A {
-    let mut cmd = A::command();
+    parse_hinted(help, &[])
+}
+
+/// A tool's own tip for a flag it does not have, in place of clap's guess:
+/// `(flag, tip)`, or `(subcommand flag, tip)` for a flag of one
+/// subcommand (`"plan -o"`). clap suggests the nearest name by spelling
+/// (`--noise-linear` -> `--noise-angular`) or, beside a positional
+/// argument, `-- --errors` (to pass the flag as a value): where that
+/// misleads, the tool says what the user meant.
+pub type FlagHint = (&'static str, &'static str);
+
+/// [`parse_with_help`], with the values of every value enum taken in any
+/// case, and an unknown flag listed in `hints` given the tool's tip instead
+/// of clap's suggestion.
+pub fn parse_hinted<A: clap::Parser>(
+    help: &[(&'static str, &'static str)],
+    hints: &[FlagHint],
+) -> A {
+    // Value names in any case (`--format CSV`): they are words, not codes.
+    fn any_case(a: clap::Arg) -> clap::Arg {
+        if a.get_possible_values().is_empty() || !a.get_action().takes_values() {
+            a
+        } else {
+            a.ignore_case(true)
+        }
+    }
+    let mut cmd = A::command()
+        .mut_args(any_case)
+        .mut_subcommands(|c| c.mut_args(any_case));
     for &(id, text) in help {
         cmd = cmd.mut_arg(id, |a| a.help(text));
     }
-    let matches = cmd.get_matches();
+    let matches = cmd
+        .clone()
+        .try_get_matches()
+        .unwrap_or_else(|e| with_hint(e, hints, &mut cmd).exit());
     A::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
 }
 
@@ -617,6 +661,198 @@ pub fn check_plan(
         fmt_f64(campaign.dt)
     );
     limit.check(records.saturating_mul(campaign.grid()?.len()), &what)
+}
+
+/// `e` with the tip of `hints` for its unknown flag, if it has one (a
+/// subcommand's hints apply when the command line's first word names it),
+/// and the plain usage of `cmd` (or of that subcommand) in place of the one
+/// clap drew with its guess in it.
+fn with_hint(mut e: clap::Error, hints: &[FlagHint], cmd: &mut clap::Command) -> clap::Error {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() != ErrorKind::UnknownArgument {
+        return e;
+    }
+    let Some(ContextValue::String(arg)) = e.get(ContextKind::InvalidArg) else {
+        return e;
+    };
+    let flag = arg.split('=').next().unwrap_or(arg).to_string();
+    let subcommand = std::env::args()
+        .nth(1)
+        .filter(|s| cmd.find_subcommand(s).is_some());
+    let tip = hints
+        .iter()
+        .find_map(|&(key, tip)| match key.split_once(' ') {
+            Some((sub, f)) => (subcommand.as_deref() == Some(sub) && f == flag).then_some(tip),
+            None => (key == flag).then_some(tip),
+        });
+    if let Some(tip) = tip {
+        e.remove(ContextKind::SuggestedArg);
+        e.insert(
+            ContextKind::Suggested,
+            ContextValue::StyledStrs(vec![tip.into()]),
+        );
+        let name = called_as(cmd);
+        *cmd = cmd.clone().bin_name(name);
+        cmd.build();
+        let usage = match subcommand.and_then(|s| cmd.find_subcommand_mut(s)) {
+            Some(sub) => sub.render_usage(),
+            None => cmd.render_usage(),
+        };
+        e.insert(ContextKind::Usage, ContextValue::StyledStr(usage));
+    }
+    e
+}
+
+/// Exits with a usage error (exit 2, clap's form) saying `message`.
+pub fn usage_error<A: clap::CommandFactory>(message: impl std::fmt::Display) -> ! {
+    let cmd = A::command();
+    let name = called_as(&cmd);
+    cmd.bin_name(name)
+        .error(clap::error::ErrorKind::MissingRequiredArgument, message)
+        .exit()
+}
+
+/// The tool's name as it was called (as clap names it in its own errors),
+/// else `cmd`'s.
+fn called_as(cmd: &clap::Command) -> String {
+    std::env::args_os()
+        .next()
+        .and_then(|a| {
+            std::path::Path::new(&a)
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+        })
+        .unwrap_or_else(|| cmd.get_name().to_string())
+}
+
+/// Refuses a run of the field or laboratory model with no input at all
+/// (neither `--input` nor a pulse flag), which would otherwise be a run of
+/// zeros; a usage error (exit 2).
+pub fn require_input<A: clap::CommandFactory>(input: Option<&str>, pulses: &PulseArgs) {
+    if input.is_none() && !pulses.any() {
+        usage_error::<A>(
+            "no input: give --input FILE (a measured record) or at least one pulse \
+             (--wdot-x, --wdot-y, --wdot-z, --acc-x, --acc-y, --acc-z)",
+        );
+    }
+}
+
+/// Refuses, before anything is read, two inputs that both read stdin
+/// (`--coef - --input -`): the first would take all of it and the second
+/// find it empty. `inputs` are `(flag, path)`.
+pub fn one_stdin(inputs: &[(&str, Option<&str>)]) -> Result<()> {
+    let dashes: Vec<&str> = inputs
+        .iter()
+        .filter(|(_, p)| *p == Some("-"))
+        .map(|(f, _)| *f)
+        .collect();
+    match dashes[..] {
+        [] | [_] => Ok(()),
+        [a, b] => Err(anyhow!(
+            "{a} and {b} both read stdin (`-`), which holds one input: give one of them as a file"
+        )),
+        [.., last] => Err(anyhow!(
+            "{} and {last} all read stdin (`-`), which holds one input: give all but one of \
+             them as files",
+            dashes[..dashes.len() - 1].join(", ")
+        )),
+    }
+}
+
+/// Lines of a file's head within which a reader's failure counts as
+/// "early" for [`wrong_tool`]: the file's first data lines, past the
+/// comment block the report's files open with.
+const EARLY_LINES: u64 = 64;
+
+/// `e`, the error of reading `path`, with what that file looks like and
+/// which tool reads it (`this looks like a coefficient file; napfld --coef
+/// reads it`) when the reader failed early (within [`EARLY_LINES`], or
+/// before any line) and the file's head ([`nap_io::detect()`]) is of a kind
+/// `accepts` refuses. Stdin cannot be read again and gets no hint.
+pub fn wrong_tool(e: anyhow::Error, path: &str, accepts: fn(FileKind) -> bool) -> anyhow::Error {
+    let early = e
+        .chain()
+        .find_map(|c| c.downcast_ref::<FormatError>())
+        .is_none_or(|f| f.line().is_none_or(|l| l <= EARLY_LINES));
+    if !early || path == "-" {
+        return e;
+    }
+    let Ok(file) = std::fs::File::open(path) else {
+        return e;
+    };
+    let mut head = Vec::with_capacity(4096);
+    if std::io::Read::read_to_end(
+        &mut std::io::Read::take(file, nap_io::detect::HEAD_LEN as u64),
+        &mut head,
+    )
+    .is_err()
+    {
+        return e;
+    }
+    let kind = nap_io::detect(&head);
+    match kind.wrong_tool_hint() {
+        Some(hint) if !accepts(kind) => anyhow!("{e:#}; {hint}"),
+        _ => e,
+    }
+}
+
+/// The kinds a model's `--input` takes (napfld, naplab): a trace or a
+/// 7-column file.
+pub fn model_input(kind: FileKind) -> bool {
+    matches!(kind, FileKind::Trace(_) | FileKind::SevenColumn)
+}
+
+/// The kind creatmat, naplab `--errors` and napcal plan take.
+pub fn error_terms(kind: FileKind) -> bool {
+    kind == FileKind::ErrorTerms
+}
+
+/// The kind napfld `--coef` takes.
+pub fn coefficients(kind: FileKind) -> bool {
+    kind == FileKind::Coefficients
+}
+
+/// The kind conv and napcal fit take: a trace.
+pub fn trace(kind: FileKind) -> bool {
+    matches!(kind, FileKind::Trace(_))
+}
+
+/// Gaps reported one by one before the rest are only counted.
+const GAP_WARNINGS: usize = 3;
+
+/// A `tool: warning: ...` line on stderr for each of the first
+/// [`GAP_WARNINGS`] gaps of a record (whole missing samples, accepted by
+/// the uniformity rule), then one line saying that further ones are not
+/// reported.
+pub fn gap_warner(tool: &'static str) -> impl FnMut(&Gap) + Send + 'static {
+    let mut seen = 0usize;
+    move |g: &Gap| {
+        seen += 1;
+        if seen <= GAP_WARNINGS {
+            eprintln!("{tool}: warning: {g}");
+        }
+        if seen == GAP_WARNINGS + 1 {
+            eprintln!(
+                "{tool}: warning: {}: more gaps; not reported one by one",
+                g.name
+            );
+        }
+    }
+}
+
+/// A warning about an error-term file whose header makes a default run of
+/// one sample: DTIME longer than FTIME - STIME (creatmat, naplab).
+pub fn one_sample_warning(terms: &nap_core::ErrorTerms, name: &str) -> Option<String> {
+    let grid = nap_core::TimeGrid::new(terms.stime, terms.ftime, terms.dtime).ok()?;
+    (grid.steps == 0 && terms.ftime > terms.stime).then(|| {
+        format!(
+            "{name}: DTIME {} s is longer than the run from STIME {} s to FTIME {} s: its \
+             default run holds one sample",
+            Short(terms.dtime),
+            Short(terms.stime),
+            Short(terms.ftime)
+        )
+    })
 }
 
 /// Opens an input (`-` is stdin) and names it for messages (`<stdin>`);
@@ -693,6 +929,183 @@ fn with_flags(e: &ChannelError) -> Option<String> {
         ChannelError::Labelled { label, error } => format!("{label}: {}", with_flags(error)?),
         _ => return None,
     })
+}
+
+/// A picture's error as napplot's user sees it: the library says what is
+/// wrong with the files; this adds the flag that mends it.
+pub fn figure_error(e: nap_plot::FigureError) -> anyhow::Error {
+    use nap_plot::FigureError;
+    match e {
+        FigureError::NoParam { .. } => anyhow!("{e}: choose with --param NAME (or --page six)"),
+        FigureError::NoInterval { .. } => anyhow!("{e}; give --dt S"),
+        FigureError::Labels { .. } => anyhow!("{e} (--label)"),
+        FigureError::NothingOnLog { .. } => anyhow!("{e}; leave out --log"),
+        FigureError::Channel(c) => channel_error(c),
+        other => other.into(),
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Filtering, the point of the head, the criteria (napcfc, napfld --at,
+// napinj).
+
+/// Parses a zero-offset window `T0,T1` (s): two finite numbers, T0 < T1
+/// (`--zero`).
+pub fn parse_window(s: &str) -> Result<(f64, f64), String> {
+    let v: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [a, b] = v[..] else {
+        return Err(format!("expected T0,T1 (two times in s), found '{s}'"));
+    };
+    let (t0, t1) = (parse_finite(a)?, parse_finite(b)?);
+    if t0 < t1 {
+        Ok((t0, t1))
+    } else {
+        Err(format!("expected T0 < T1, found {a} and {b}"))
+    }
+}
+
+/// Parses a channel frequency class: a finite number > 0 (Hz).
+pub fn parse_cfc(s: &str) -> Result<f64, String> {
+    match parse_finite(s)? {
+        v if v > 0.0 => Ok(v),
+        _ => Err(format!(
+            "a channel frequency class is a number > 0 (60, 180, 600, 1000), found {s}"
+        )),
+    }
+}
+
+/// Whose CFC design frequency (`nap_core::filter::Standard`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum StandardArg {
+    /// SAE J211-1 Appendix C: design frequency 2.0775 x CFC.
+    #[default]
+    J211,
+    /// ISO 6487: design frequency 1.25 x 5/3 x CFC (2.0833 x CFC).
+    Iso6487,
+}
+
+impl From<StandardArg> for nap_core::filter::Standard {
+    fn from(s: StandardArg) -> Self {
+        match s {
+            StandardArg::J211 => nap_core::filter::Standard::J211,
+            StandardArg::Iso6487 => nap_core::filter::Standard::Iso6487,
+        }
+    }
+}
+
+/// How the CFC filter starts at the ends (`nap_core::filter::EndTreatment`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum EndsArg {
+    /// Odd reflection over max(10 ms, 100 samples), each pass from steady
+    /// state.
+    #[default]
+    Reflect,
+    /// No padding, each pass from steady state at its first sample.
+    Steady,
+    /// No padding, from rest (the bare Appendix C recursion).
+    Zero,
+}
+
+impl From<EndsArg> for nap_core::filter::EndTreatment {
+    fn from(e: EndsArg) -> Self {
+        use nap_core::filter::EndTreatment;
+        match e {
+            EndsArg::Reflect => EndTreatment::Reflect,
+            EndsArg::Steady => EndTreatment::SteadyState,
+            EndsArg::Zero => EndTreatment::Zero,
+        }
+    }
+}
+
+/// The BrIC critical angular velocities (`nap_core::criteria::BricSet`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum BricSetArg {
+    /// The average of the CSDM and MPS sets: 66.25, 56.45, 42.87 rad/s.
+    #[default]
+    Average,
+    /// From the cumulative strain damage measure: 66.20, 59.10, 44.25 rad/s.
+    Csdm,
+    /// From the maximum principal strain: 66.30, 53.80, 41.50 rad/s.
+    Mps,
+}
+
+impl From<BricSetArg> for nap_core::criteria::BricSet {
+    fn from(b: BricSetArg) -> Self {
+        use nap_core::criteria::BricSet;
+        match b {
+            BricSetArg::Average => BricSet::Average,
+            BricSetArg::Csdm => BricSet::Csdm,
+            BricSetArg::Mps => BricSet::Mps,
+        }
+    }
+}
+
+/// Parses `--frame`: a signed axis permutation (`x=-y,y=x,z=z`) or the nine
+/// numbers of a rotation, head = R package (`nap_core::criteria::Frame`).
+pub fn parse_frame(s: &str) -> Result<nap_core::criteria::Frame, String> {
+    s.parse()
+        .map_err(|e: nap_core::criteria::FrameError| e.to_string())
+}
+
+/// The unit of `--at`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum AtUnit {
+    /// Inches.
+    #[default]
+    In,
+    /// Millimetres (divided by 25.4).
+    Mm,
+}
+
+/// napfld's `--at X,Y,Z [--at-unit in|mm]`: the corrected linear
+/// acceleration at a point of the head instead of the package origin.
+#[derive(Debug, Clone, Args)]
+pub struct AtFlags {
+    /// Write the corrected linear acceleration (rx ry rz) at the point X,Y,Z
+    /// of the head, package axes, instead of at the package origin:
+    /// a_P = a_0 + wdot x r + w x (w x r), with the corrected wdot and the
+    /// estimated w. In inches (or --at-unit mm).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_omega0, allow_hyphen_values = true,
+          conflicts_with = "reference")]
+    pub at: Option<Vec3>,
+    /// Unit of --at.
+    #[arg(long, value_enum, default_value_t = AtUnit::In, requires = "at")]
+    pub at_unit: AtUnit,
+}
+
+impl AtFlags {
+    /// The point in inches, if one is given.
+    pub fn point(&self) -> Option<Vec3> {
+        self.at.map(|p| match self.at_unit {
+            AtUnit::In => p,
+            AtUnit::Mm => p / nap_core::constants::MM_PER_IN,
+        })
+    }
+
+    /// The output transform: the sample at the point, or as it is.
+    pub fn apply(&self, s: nap_core::TraceSample) -> nap_core::TraceSample {
+        match self.point() {
+            Some(r) => nap_core::criteria::at_point(&s, &r),
+            None => s,
+        }
+    }
+}
+
+/// A filtering error with the flag that mends it, where one does.
+pub fn cfc_error(e: nap_io::cfc::CfcError) -> anyhow::Error {
+    use nap_io::cfc::CfcError;
+    match &e {
+        CfcError::NoInterval { .. } => anyhow!("{e}; give --dt"),
+        CfcError::IntervalStated { .. } => anyhow!("{e}; leave out --dt"),
+        CfcError::NoColumns { .. } => {
+            anyhow!("{e}; --param names columns of traces and 7-column files")
+        }
+        CfcError::Channel(c) => match with_flags(c) {
+            Some(text) => anyhow!(text),
+            None => e.into(),
+        },
+        _ => e.into(),
+    }
 }
 
 #[cfg(test)]
@@ -853,6 +1266,55 @@ mod tests {
                 name: "e.txt".into()
             }),
             "e.txt: no samples"
+        );
+    }
+
+    #[test]
+    fn windows_and_classes_are_checked() {
+        assert_eq!(parse_window("-0.01, 0"), Ok((-0.01, 0.0)));
+        assert!(parse_window("0,0").unwrap_err().contains("T0 < T1"));
+        assert!(parse_window("0").unwrap_err().contains("T0,T1"));
+        assert!(parse_window("0,1,2").is_err());
+        assert!(parse_window("a,1").is_err());
+        assert_eq!(parse_cfc("1000"), Ok(1000.0));
+        assert!(parse_cfc("0").is_err() && parse_cfc("-60").is_err() && parse_cfc("inf").is_err());
+    }
+
+    #[test]
+    fn the_point_is_in_inches() {
+        let at = AtFlags {
+            at: Some(Vec3::new(25.4, -50.8, 0.0)),
+            at_unit: AtUnit::Mm,
+        };
+        assert_eq!(at.point(), Some(Vec3::new(1.0, -2.0, 0.0)));
+        let none = AtFlags {
+            at: None,
+            at_unit: AtUnit::In,
+        };
+        let s = nap_core::TraceSample {
+            time: 0.0,
+            w: Vec3::new(0.0, 0.0, 10.0),
+            truth: nap_core::Vec6::zeros(),
+            measured: nap_core::Vec6::zeros(),
+        };
+        assert_eq!(none.apply(s), s);
+        // Spin about z at 10 rad/s, 1 in out along x: -100 in/s^2 along x.
+        let at = AtFlags {
+            at: Some(Vec3::new(1.0, 0.0, 0.0)),
+            at_unit: AtUnit::In,
+        };
+        assert_eq!(at.apply(s).truth[3], -100.0);
+    }
+
+    #[test]
+    fn filtering_errors_get_their_flag() {
+        use nap_io::cfc::CfcError;
+        let e = cfc_error(CfcError::NoInterval {
+            name: "a.txt".into(),
+        });
+        assert_eq!(
+            format!("{e:#}"),
+            "a.txt: an ASCII channel states no sample interval; give --dt"
         );
     }
 }

@@ -10,6 +10,7 @@ mod common;
 
 mod channels;
 mod checks;
+mod criteria;
 mod input;
 // Inodes, modes, signals and `ulimit`: Unix only.
 #[cfg(unix)]

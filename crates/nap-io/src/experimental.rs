@@ -55,8 +55,8 @@ impl<R: BufRead> ExperimentalReader<R> {
         self.lines
     }
 
-    /// The line of the last sample read (0 before the first).
-    pub fn line_number(&self) -> u64 {
+    /// The 1-based line of the last sample read (0 before the first).
+    pub fn sample_line(&self) -> u64 {
         self.lines.line_number()
     }
 

@@ -364,7 +364,7 @@ mod tests {
                     match r.read_values(&mut v) {
                         Ok(true) => {
                             let s = crate::trace::sample_from_file_values(&v);
-                            got.push((r.time_line() - 1, s.time, s.measured));
+                            got.push((r.sample_line() - 1, s.time, s.measured));
                         }
                         Ok(false) => return (got, None),
                         Err(e) => {
@@ -381,7 +381,7 @@ mod tests {
                 );
                 loop {
                     match r.next() {
-                        Some(Ok((t, m))) => got.push((r.line_number(), t, m)),
+                        Some(Ok((t, m))) => got.push((r.sample_line(), t, m)),
                         None => return (got, None),
                         Some(Err(e)) => {
                             return (

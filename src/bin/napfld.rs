@@ -4,9 +4,9 @@
 use anyhow::{Context, Result};
 use clap::Parser;
 use nap::cli::{
-    coefficients, main_with, one_stdin, open_named, parse_hinted, record_error, reference_error,
-    require_input, wrong_tool, AtFlags, CapError, FlagHint, FormatArg, InterpArg, MethodArg,
-    PulseArgs, RunFlags,
+    coefficients, gap_warner, main_with, one_stdin, open_named, parse_hinted, record_error,
+    reference_error, require_input, wrong_tool, AtFlags, CapError, FlagHint, FormatArg, InterpArg,
+    MethodArg, PulseArgs, RunFlags,
 };
 use nap_core::{field_run, Arms, FieldMatrices, SampleStream, TimeGrid, TraceSample, Vec6};
 use nap_io::input::{measured_samples_ahead, InputText};
@@ -42,7 +42,10 @@ struct Args {
     #[arg(long, value_name = "COEFFILE")]
     coef: String,
     /// Measured record: a trace file (csv or report layout) or a 7-column
-    /// experimental file; `-` reads stdin.
+    /// experimental file; `-` reads stdin. Its times must be uniform (within
+    /// 1/1000 of the interval of its first two samples); whole missing
+    /// samples are interpolated across with a warning, a time off the grid
+    /// is an error (docs/FORMATS.md, "The uniformity rule").
     #[arg(long, value_name = "FILE", conflicts_with_all = ["wdot_x", "wdot_y", "wdot_z", "acc_x", "acc_y", "acc_z"])]
     input: Option<String>,
     #[command(flatten)]
@@ -186,8 +189,9 @@ fn run(args: Args) -> Result<()> {
         return write_run(run, &header, &args, None);
     };
     let name = display_name(path, true);
-    // Parsing runs on threads of its own, ahead of the model.
-    let mut input = measured_samples_ahead(path, &name)?;
+    // Parsing runs on threads of its own, ahead of the model; the record
+    // must be uniformly sampled (docs/FORMATS.md).
+    let mut input = measured_samples_ahead(path, &name, gap_warner("napfld"));
     let mut end = args.run.end;
     // The report layout states FTIME before the first sample; to know it
     // the record is read whole (csv output streams), and its text is not

@@ -10,12 +10,12 @@ use crate::common::{csv_rows, erterm, testdata, Dir, Run, TEST6};
 use std::fs;
 
 /// The bytes of a shipped error-term file.
-fn terms(name: &str) -> Vec<u8> {
+pub(crate) fn terms(name: &str) -> Vec<u8> {
     fs::read(erterm(name)).unwrap()
 }
 
 /// creatmat's coefficient file of ERTERM009.
-fn coefficients() -> Vec<u8> {
+pub(crate) fn coefficients() -> Vec<u8> {
     let d = Dir::new();
     d.write("E.DAT", terms("ERTERM009.DAT"));
     d.run("creatmat", &["E.DAT", "-o", "c.coef"]).quiet_ok();
@@ -24,7 +24,7 @@ fn coefficients() -> Vec<u8> {
 
 /// naplab's trace of the report's Test 6 (ERTERM009; 0 .. 0.1 s every
 /// 0.001 s).
-fn lab_trace() -> Vec<u8> {
+pub(crate) fn lab_trace() -> Vec<u8> {
     let d = Dir::new();
     d.write("E.DAT", terms("ERTERM009.DAT"));
     let mut args = TEST6.to_vec();
@@ -35,7 +35,7 @@ fn lab_trace() -> Vec<u8> {
 
 /// A 7-column record `t 0 0 0 0 wdoty 0` at `times`, wdoty = 1000 t
 /// rad/s^2 (a line: every interpolation reproduces it exactly).
-fn seven(times: &[f64]) -> String {
+pub(crate) fn seven(times: &[f64]) -> String {
     let mut s = String::from("# t ax ay az wdotx wdoty wdotz\n");
     for &t in times {
         s += &format!("{t} 0 0 0 0 {} 0\n", 1000.0 * t);
@@ -44,7 +44,7 @@ fn seven(times: &[f64]) -> String {
 }
 
 /// The times `i / 1000` s for `i` in `range`.
-fn millis(range: std::ops::Range<u32>) -> Vec<f64> {
+pub(crate) fn millis(range: std::ops::Range<u32>) -> Vec<f64> {
     range.map(|i| f64::from(i) / 1000.0).collect()
 }
 
@@ -78,7 +78,13 @@ fn refused(
 /// [`refused`] with exit 1 and a one-line message `tool: <starts>...`
 /// holding `needle`.
 #[track_caller]
-fn fails(files: &[(&str, &[u8])], tool: &str, args: &[&str], starts: &str, needle: &str) -> String {
+pub(crate) fn fails(
+    files: &[(&str, &[u8])],
+    tool: &str,
+    args: &[&str],
+    starts: &str,
+    needle: &str,
+) -> String {
     let r = refused(files, tool, args, None, 1);
     r.fails(tool, starts);
     assert!(

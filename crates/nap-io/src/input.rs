@@ -143,13 +143,60 @@ impl std::fmt::Display for Gap {
     }
 }
 
-/// A reader whose time stamps must lie on one uniform grid (the rule of
-/// [`UniformCheck`], docs/FORMATS-UNIFORMITY.md): a stamp off the grid is
-/// an error naming its line; whole missing samples go to `on_gap`.
-struct Uniform<R, F> {
-    inner: Reader<R>,
+/// The uniformity rule ([`UniformCheck`], docs/FORMATS.md "The uniformity
+/// rule") applied to a record's time stamps in order: a stamp off the grid
+/// is an error naming its line; whole missing samples are a [`Gap`] for
+/// the caller's warning.
+struct UniformRule {
     check: UniformCheck,
     name: String,
+}
+
+impl UniformRule {
+    fn new(name: &str) -> UniformRule {
+        UniformRule {
+            check: UniformCheck::new(),
+            name: name.to_string(),
+        }
+    }
+
+    /// Checks the stamp `t` of the sample at `line`: the gap before it, if
+    /// samples are missing there.
+    fn stamp(&mut self, line: u64, t: f64) -> Result<Option<Gap>, FormatError> {
+        let previous = self.check.previous().unwrap_or(t);
+        match self.check.check(t) {
+            Spacing::Next => Ok(None),
+            Spacing::Gap { missing } => Ok(Some(Gap {
+                name: self.name.clone(),
+                line,
+                time: t,
+                previous,
+                interval: self.check.interval().unwrap_or(f64::NAN),
+                missing,
+            })),
+            Spacing::OffGrid { step } => {
+                let interval = self.check.interval().unwrap_or(f64::NAN);
+                Err(FormatError::parse(
+                    &self.name,
+                    line,
+                    ParseError::OffGrid {
+                        time: t,
+                        previous,
+                        interval,
+                        // Rounding noise of the subtraction left out.
+                        intervals: tidy_step(step / interval),
+                    },
+                ))
+            }
+        }
+    }
+}
+
+/// A reader whose time stamps must lie on one uniform grid
+/// ([`UniformRule`]).
+struct Uniform<R, F> {
+    inner: Reader<R>,
+    rule: UniformRule,
     on_gap: F,
     done: bool,
 }
@@ -166,36 +213,16 @@ impl<R: BufRead, F: FnMut(&Gap)> Iterator for Uniform<R, F> {
             self.done = true;
             return item;
         };
-        let t = *t;
-        let previous = self.check.previous().unwrap_or(t);
-        let line = self.inner.sample_line();
-        match self.check.check(t) {
-            Spacing::Next => item,
-            Spacing::Gap { missing } => {
-                (self.on_gap)(&Gap {
-                    name: self.name.clone(),
-                    line,
-                    time: t,
-                    previous,
-                    interval: self.check.interval().unwrap_or(f64::NAN),
-                    missing,
-                });
+        match self.rule.stamp(self.inner.sample_line(), *t) {
+            Ok(gap) => {
+                if let Some(g) = gap {
+                    (self.on_gap)(&g);
+                }
                 item
             }
-            Spacing::OffGrid { step } => {
+            Err(e) => {
                 self.done = true;
-                let interval = self.check.interval().unwrap_or(f64::NAN);
-                Some(Err(FormatError::parse(
-                    &self.name,
-                    line,
-                    ParseError::OffGrid {
-                        time: t,
-                        previous,
-                        interval,
-                        // Rounding noise of the subtraction left out.
-                        intervals: tidy_step(step / interval),
-                    },
-                )))
+                Some(Err(e))
             }
         }
     }
@@ -220,9 +247,30 @@ pub const PARSE_THREADS: usize = 2;
 
 /// [`measured_samples`] of the file at `path` (`-` is stdin, named `name`
 /// in messages), read and parsed on threads of their own ahead of the
-/// caller: napfld's input. The header is read here (its errors are this
-/// call's); the samples stream through [`MeasuredInput`].
-pub fn measured_samples_ahead(path: &str, name: &str) -> Result<MeasuredInput, FormatError> {
+/// caller: napfld's input. The samples stream through [`MeasuredInput`],
+/// checked to be uniformly sampled: a stamp off the grid ends them with an
+/// error naming its line, whole missing samples are passed to `on_gap` (on
+/// the caller's thread). Any error, opening the file and reading its header
+/// included, is the stream's first item.
+pub fn measured_samples_ahead<F>(path: &str, name: &str, on_gap: F) -> MeasuredInput
+where
+    F: FnMut(&Gap) + 'static,
+{
+    let source = measured_source(path, name).unwrap_or_else(|e| Source::Done(Some(Err(e))));
+    MeasuredInput {
+        name: name.to_string(),
+        source,
+        text: None,
+        prev: None,
+        rule: UniformRule::new(name),
+        on_gap: Box::new(on_gap),
+        gap: None,
+        done: false,
+    }
+}
+
+/// Opens napfld's input, reads its header and starts its readers.
+fn measured_source(path: &str, name: &str) -> Result<Source, FormatError> {
     let r = open_input_send(path).map_err(|e| FormatError::io(name, e))?;
     let mut lines = LineReader::new(r, name);
     if !lines.next_data_line()? {
@@ -232,7 +280,7 @@ pub fn measured_samples_ahead(path: &str, name: &str) -> Result<MeasuredInput, F
     }
     let kind = detect(lines.text().as_bytes());
     lines.unread();
-    let source = match kind {
+    Ok(match kind {
         FileKind::Trace(TraceFormat::Csv) => {
             let lines = RawTraceReader::from_lines(lines)?.into_lines();
             Source::chunks(lines, Layout::Trace, None)?
@@ -270,13 +318,6 @@ pub fn measured_samples_ahead(path: &str, name: &str) -> Result<MeasuredInput, F
                 other => Source::Done(other),
             }
         }
-    };
-    Ok(MeasuredInput {
-        name: name.to_string(),
-        source,
-        text: None,
-        prev: None,
-        done: false,
     })
 }
 
@@ -299,8 +340,7 @@ where
         let (_, inner) = reader(r, &name, 1.0, Group::Truth)?;
         Ok(Uniform {
             inner,
-            check: UniformCheck::new(),
-            name,
+            rule: UniformRule::new(&name),
             on_gap,
             done: false,
         })
@@ -437,14 +477,25 @@ impl Source {
 
 /// napfld's measured record as `(t, [gdotx gdoty gdotz qdotx qdoty qdotz])`
 /// samples (see [`measured_samples`]), read ahead on helper threads
-/// ([`measured_samples_ahead`]), with the checks across rows the line
-/// readers make (time increases) applied here, in order: a chunk knows
-/// nothing of the row before it.
+/// ([`measured_samples_ahead`]). The checks across rows are applied here,
+/// in order (a chunk knows nothing of the row before it): time increases,
+/// as the line readers check, and the uniformity rule ([`UniformRule`]). A
+/// gap is warned about when the caller asks for the sample after the one it
+/// precedes, that is once the caller has taken that one: a sample the
+/// caller refuses (napfld's bound on the samples a run writes, a stray time
+/// of 1e9 s) gets its refusal, not a warning that it will be interpolated
+/// across first. (A caller that stops reading right after such a sample,
+/// as linear interpolation does when `--end` falls inside the gap, leaves
+/// that one gap unreported; the values are right either way.)
 pub struct MeasuredInput {
     name: String,
     source: Source,
     text: Option<InputText>,
     prev: Option<f64>,
+    rule: UniformRule,
+    on_gap: Box<dyn FnMut(&Gap)>,
+    /// The gap before the sample last given.
+    gap: Option<Gap>,
     done: bool,
 }
 
@@ -472,6 +523,7 @@ impl MeasuredInput {
             }
         }
         self.prev = Some(t);
+        self.gap = self.rule.stamp(line, t)?;
         Ok(())
     }
 }
@@ -480,6 +532,9 @@ impl Iterator for MeasuredInput {
     type Item = Result<(f64, Vec6), FormatError>;
 
     fn next(&mut self) -> Option<Self::Item> {
+        if let Some(g) = self.gap.take() {
+            (self.on_gap)(&g);
+        }
         if self.done {
             return None;
         }
@@ -509,7 +564,7 @@ pub fn true_samples<'a, R: BufRead + 'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::trace::{ReportHeader, TraceFormat, TraceWriter};
+    use crate::trace::{ReportHeader, TraceFormat, TraceWriter, TRACE_NAMES};
     use nap_core::constants::G;
     use nap_core::{Arms, TraceSample, Vec3};
     use proptest::prelude::*;
@@ -593,13 +648,126 @@ mod tests {
         let mut gaps = Vec::new();
         let it = Uniform {
             inner,
-            check: UniformCheck::new(),
-            name: "u".into(),
+            rule: UniformRule::new("u"),
             on_gap: |g: &Gap| gaps.push(g.clone()),
             done: false,
         };
         let v: Vec<_> = it.collect();
         (v, gaps)
+    }
+
+    /// napfld's input `text` read line by line and checked as naplab's is:
+    /// the samples (values and errors as text) and the gaps.
+    fn measured_by_lines(text: &[u8]) -> (Vec<Result<(f64, Vec6), String>>, Vec<Gap>) {
+        let mut gaps = Vec::new();
+        let v = match reader(text, "u", 1.0, Group::Measured) {
+            Err(e) => vec![Err(e.to_string())],
+            Ok((_, inner)) => Uniform {
+                inner,
+                rule: UniformRule::new("u"),
+                on_gap: |g: &Gap| gaps.push(g.clone()),
+                done: false,
+            }
+            .map(|s| s.map_err(|e| e.to_string()))
+            .collect(),
+        };
+        (v, gaps)
+    }
+
+    /// The same through [`measured_samples_ahead`] (chunks on threads).
+    fn measured_ahead(text: &[u8]) -> (Vec<Result<(f64, Vec6), String>>, Vec<Gap>) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("u");
+        std::fs::write(&path, text).unwrap();
+        let gaps = std::rc::Rc::new(RefCell::new(Vec::new()));
+        let seen = gaps.clone();
+        let it = measured_samples_ahead(path.to_str().unwrap(), "u", move |g: &Gap| {
+            seen.borrow_mut().push(g.clone());
+        });
+        let v = it.map(|s| s.map_err(|e| e.to_string())).collect();
+        let gaps = gaps.borrow().clone();
+        (v, gaps)
+    }
+
+    #[track_caller]
+    fn same_ahead(text: &[u8]) {
+        let (a, ga) = measured_by_lines(text);
+        let (b, gb) = measured_ahead(text);
+        assert_eq!(ga, gb, "gaps");
+        assert_eq!(a.len(), b.len(), "samples");
+        for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+            match (x, y) {
+                (Ok(x), Ok(y)) => {
+                    assert_eq!(x.0.to_bits(), y.0.to_bits(), "time of sample {i}");
+                    for k in 0..6 {
+                        assert_eq!(x.1[k].to_bits(), y.1[k].to_bits(), "sample {i}");
+                    }
+                }
+                _ => assert_eq!(x, y, "sample {i}"),
+            }
+        }
+    }
+
+    /// A long csv trace (several chunks): row `i` at `i / 10000` s, with
+    /// values of every length.
+    fn long_trace(rows: usize) -> String {
+        let mut text = format!("# made by a test\n{}\n", TRACE_NAMES.join(","));
+        for i in 0..rows {
+            let t = i as f64 / 10000.0;
+            let row: Vec<String> = (0..16)
+                .map(|c| match c {
+                    0 => crate::numbers::fmt_f64(t),
+                    c if c % 5 == 0 => "0.0".to_string(),
+                    c => crate::numbers::fmt_f64((t * c as f64).sin() * 10f64.powi(c as i32 - 8)),
+                })
+                .collect();
+            text += &row.join(",");
+            text.push('\n');
+            if i % 1000 == 999 {
+                text += "# a comment between rows\n\n";
+            }
+        }
+        text
+    }
+
+    #[test]
+    fn read_ahead_in_chunks_is_read_as_line_by_line() {
+        let text = long_trace(5000);
+        assert!(text.len() > 3 * crate::pipeline::CHUNK);
+        same_ahead(text.as_bytes());
+        // An error deep in a later chunk names its line.
+        let bad = text.replacen("\n0.4321,", "\n0.4321,x", 1);
+        same_ahead(bad.as_bytes());
+        let (v, _) = measured_ahead(bad.as_bytes());
+        let e = v.last().unwrap().as_ref().unwrap_err();
+        let line = bad.lines().position(|l| l.starts_with("0.4321,")).unwrap() + 1;
+        assert!(e.starts_with(&format!("u:{line}: ")), "{e}");
+        // A stamp off the grid, a gap, and a row that is not plain.
+        let moved = text.replacen("\n0.2,", "\n0.20003,", 1);
+        same_ahead(moved.as_bytes());
+        let gap = text.replacen("\n0.3001,", "\n# 0.3001 dropped,", 1);
+        let (v, gaps) = measured_ahead(gap.as_bytes());
+        assert!(v.iter().all(Result::is_ok));
+        assert_eq!(gaps.len(), 1);
+        same_ahead(gap.as_bytes());
+        same_ahead(text.replacen("\n0.1,", "\n0.1 ,", 1).as_bytes());
+        // No newline at the end.
+        same_ahead(text.trim_end().as_bytes());
+    }
+
+    #[test]
+    fn read_ahead_reads_every_layout() {
+        for f in [TraceFormat::Csv, TraceFormat::Report] {
+            same_ahead(&trace(f));
+        }
+        same_ahead(b"0 1 2 3 4 5 6\n0.001 1 2 3 4 5 6\n0.002 1e3 2 3 4 5 6.5\n");
+        same_ahead(b"0 1 2 3 4 5 6\n0.001 1 2 3 4 5 6\n0.0025 1 2 3 4 5 6\n");
+        same_ahead(b"0 1 2 3 4 5\n");
+        same_ahead(b"");
+        same_ahead(b"# only a comment\n");
+        let (v, _) = measured_ahead(b"");
+        assert_eq!(v.len(), 1);
+        assert!(v[0].as_ref().unwrap_err().starts_with("u:1: "), "{v:?}");
     }
 
     #[test]
@@ -663,6 +831,34 @@ mod tests {
                     std::hint::black_box(s).ok();
                 }
             }
+        }
+
+        #[test]
+        fn read_ahead_gives_what_the_line_readers_give(
+            rows in prop::collection::vec(
+                prop::collection::vec(prop_oneof![
+                    6 => (-1e3..1e3f64).prop_map(crate::numbers::fmt_f64),
+                    1 => Just("1e999".to_string()), 1 => Just("x".to_string()),
+                    1 => Just(" 2".to_string()), 1 => Just("1D2".to_string()),
+                ], 7..8),
+                1..30),
+            seven in any::<bool>(),
+            step in prop_oneof![Just(1u32), Just(2), Just(3)],
+        ) {
+            // Times mostly on a 1 ms grid (gaps where step > 1).
+            let mut text = if seven { String::new() } else { TRACE_NAMES.join(",") + "\n" };
+            for (i, r) in rows.iter().enumerate() {
+                let t = crate::numbers::fmt_f64(f64::from(i as u32 * step) / 1000.0);
+                let mut cols = vec![t];
+                cols.extend(r[1..].iter().cloned());
+                if !seven {
+                    cols.extend(r[1..].iter().cloned());
+                    cols.extend(r[1..4].iter().cloned());
+                }
+                text += &cols.join(if seven { " " } else { "," });
+                text.push('\n');
+            }
+            same_ahead(text.as_bytes());
         }
 
         #[test]

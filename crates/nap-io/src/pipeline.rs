@@ -181,8 +181,9 @@ pub enum ChunkEnd {
     Newline,
     /// At the end of the input, without a newline (or the chunk is empty).
     Eof,
-    /// Not at all: the line is longer than the `max_line` bytes asked for,
-    /// and the chunk holds its first `max_line + 1` bytes. Nothing follows.
+    /// Not at all: the line outgrew the chunk and is longer than the
+    /// `max_line` bytes asked for; the chunk holds its first `max_line + 1`
+    /// bytes. Nothing follows.
     Overlong,
 }
 
@@ -217,9 +218,12 @@ pub struct ParallelParse<P> {
 
 impl<P: Send + 'static> ParallelParse<P> {
     /// Starts reading `r` (already past any header) with `workers` parsers,
-    /// each with its own state from `make`, parsing a chunk with `parse`. A
-    /// line longer than `max_line` bytes ends the input with an
-    /// [`ChunkEnd::Overlong`] chunk (the parser says what that means). A
+    /// each with its own state from `make`, parsing a chunk with `parse`.
+    /// A line is passed whole when it fits the chunk being read (the parser
+    /// checks line lengths); one that outgrows it and is longer than
+    /// `max_line` bytes ends the input with an [`ChunkEnd::Overlong`] chunk
+    /// of its first `max_line + 1` bytes, so that a chunk never holds more
+    /// than about `2 * max(CHUNK, max_line)` bytes whatever the input. A
     /// thread that cannot be started is an error; the threads started before
     /// it end (their channels close) and are joined.
     pub fn spawn<R, S, M, F>(
@@ -727,5 +731,187 @@ mod tests {
         assert_eq!(stopped.recv_timeout(PATIENCE), Ok(()));
         // It read at most the batches in flight, not an endless input.
         assert!(yielded.load(Ordering::SeqCst) <= (DEPTH + 2) * BATCH);
+    }
+
+    /// An input read a few bytes at a time (as a pipe gives it), that
+    /// fails after `fail_after` bytes if asked, counts the bytes it gave
+    /// and says when it is dropped.
+    struct Trickle {
+        data: Vec<u8>,
+        at: usize,
+        piece: usize,
+        fail_after: Option<usize>,
+        given: Arc<AtomicUsize>,
+        dropped: Option<std::sync::mpsc::Sender<()>>,
+    }
+
+    impl Trickle {
+        fn new(data: Vec<u8>, piece: usize) -> Trickle {
+            Trickle {
+                data,
+                at: 0,
+                piece,
+                fail_after: None,
+                given: Arc::new(AtomicUsize::new(0)),
+                dropped: None,
+            }
+        }
+    }
+
+    impl Read for Trickle {
+        fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+            if self.fail_after.is_some_and(|n| self.at >= n) {
+                return Err(io::Error::other("the disk failed"));
+            }
+            let n = self.piece.min(buf.len());
+            // Endless (repeating) when the data is used up and there is no
+            // failure planned: for the early-drop test.
+            let mut k = 0;
+            while k < n {
+                if self.at >= self.data.len() {
+                    if self.dropped.is_none() {
+                        break;
+                    }
+                    self.at = 0;
+                }
+                buf[k] = self.data[self.at];
+                self.at += 1;
+                k += 1;
+            }
+            self.given.fetch_add(k, Ordering::SeqCst);
+            Ok(k)
+        }
+    }
+
+    impl Drop for Trickle {
+        fn drop(&mut self) {
+            if let Some(tx) = &self.dropped {
+                let _unused = tx.send(());
+            }
+        }
+    }
+
+    /// Chunks of `r`, as they come (each parse returns its chunk).
+    fn chunks_of(r: Trickle, max_line: usize, workers: usize) -> Vec<io::Result<Chunk>> {
+        ParallelParse::spawn(r, max_line, workers, || (), |_, c| c)
+            .expect("threads start")
+            .collect()
+    }
+
+    /// Lines of varied lengths, some long, the last without a newline.
+    fn text(lines: usize) -> Vec<u8> {
+        let mut t = Vec::new();
+        for i in 0..lines {
+            let len = (i * 7919) % 300 + if i % 97 == 0 { 5000 } else { 0 };
+            t.extend(std::iter::repeat_n(b'a' + (i % 26) as u8, len));
+            if i + 1 < lines {
+                t.push(b'\n');
+            }
+        }
+        t
+    }
+
+    #[test]
+    fn chunks_are_whole_lines_in_order_and_lose_nothing() {
+        let data = text(20_000);
+        assert!(data.len() > 10 * CHUNK);
+        for (piece, workers) in [(1 << 20, 1), (7, 2), (4096, 5)] {
+            let got = chunks_of(Trickle::new(data.clone(), piece), 1 << 20, workers);
+            let mut joined = Vec::new();
+            for (i, c) in got.iter().enumerate() {
+                let c = c.as_ref().expect("no read error");
+                let last = i + 1 == got.len();
+                // Every chunk but the last ends a line; the last ends the
+                // input, which has no final newline.
+                assert_eq!(
+                    c.end,
+                    if last {
+                        ChunkEnd::Eof
+                    } else {
+                        ChunkEnd::Newline
+                    }
+                );
+                assert!(last || c.bytes.last() == Some(&b'\n'));
+                assert!(!c.bytes.is_empty());
+                joined.extend_from_slice(&c.bytes);
+            }
+            assert!(joined == data, "pieces of {piece}, {workers} workers");
+        }
+        // An empty input has no chunk; one ended by a newline has no empty
+        // last chunk.
+        assert!(chunks_of(Trickle::new(Vec::new(), 10), 100, 2).is_empty());
+        let got = chunks_of(Trickle::new(b"a\nb\n".to_vec(), 1), 100, 2);
+        assert_eq!(got.len(), 1);
+        assert_eq!(got[0].as_ref().unwrap().bytes, b"a\nb\n");
+    }
+
+    #[test]
+    fn a_line_over_the_limit_ends_the_input() {
+        // A line that outgrows every chunk: cut at the limit.
+        let max = 1000;
+        let mut data = b"short\nlines\n".to_vec();
+        data.extend(std::iter::repeat_n(b'x', 3 * CHUNK));
+        data.extend_from_slice(b"\nnever read\n");
+        let got = chunks_of(Trickle::new(data, 64), max, 2);
+        let last = got.last().unwrap().as_ref().unwrap();
+        assert_eq!(last.end, ChunkEnd::Overlong);
+        assert_eq!(last.bytes.len(), max + 1);
+        assert!(last.bytes.iter().all(|&b| b == b'x'));
+        let before: Vec<u8> = got[..got.len() - 1]
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert_eq!(before, b"short\nlines\n");
+        // A long line within a chunk is passed whole (the parser refuses
+        // it): nothing is lost or cut.
+        let mut data = b"short\n".to_vec();
+        data.extend(std::iter::repeat_n(b'x', max + 50));
+        data.extend_from_slice(b"\nafter\n");
+        let got = chunks_of(Trickle::new(data.clone(), 64), max, 2);
+        let joined: Vec<u8> = got
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert_eq!(joined, data);
+        // Exactly the limit is a line like any other.
+        let mut data = vec![b'y'; max];
+        data.extend_from_slice(b"\nz");
+        let got = chunks_of(Trickle::new(data.clone(), 64), max, 1);
+        let joined: Vec<u8> = got
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert_eq!(joined, data);
+    }
+
+    #[test]
+    fn a_read_error_comes_after_the_chunks_before_it() {
+        let data = text(20_000);
+        let mut r = Trickle::new(data.clone(), 1000);
+        r.fail_after = Some(3 * CHUNK + 10);
+        let got = chunks_of(r, 1 << 20, 3);
+        let (last, chunks) = got.split_last().unwrap();
+        assert_eq!(last.as_ref().unwrap_err().to_string(), "the disk failed");
+        let joined: Vec<u8> = chunks
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert!(!chunks.is_empty() && data.starts_with(&joined));
+    }
+
+    #[test]
+    fn a_parse_dropped_early_stops_its_reader() {
+        let (tx, stopped) = channel();
+        let mut r = Trickle::new(b"endless line\n".to_vec(), 4096);
+        r.dropped = Some(tx);
+        let given = r.given.clone();
+        let mut p = ParallelParse::spawn(r, 1 << 20, 2, || (), |_, c: Chunk| c.bytes.len())
+            .expect("threads start");
+        assert!(p.next().is_some_and(|c| c.is_ok()));
+        drop(p);
+        // The reader ends when its next chunk finds no one waiting.
+        assert_eq!(stopped.recv_timeout(PATIENCE), Ok(()));
+        // It read the chunks in flight, not an endless input.
+        assert!(given.load(Ordering::SeqCst) <= (3 * DEPTH + 4) * CHUNK);
     }
 }

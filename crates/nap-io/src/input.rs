@@ -14,8 +14,8 @@ use crate::error::{FormatError, ParseError};
 use crate::experimental::ExperimentalReader;
 use crate::numbers::{LineReader, MAX_LINE};
 use crate::output::{open_input, open_input_send};
-use crate::pipeline::{ParallelParse, ReadAhead};
-use crate::rows::{parse_chunk, Layout, Rows};
+use crate::pipeline::{ParallelParse, Pool, ReadAhead};
+use crate::rows::{parse_chunk, Layout, Row, Rows};
 use crate::trace::{sample_from_file_values, RawTraceReader, TraceFormat, TraceReader};
 use nap_core::decimal::{tidy_step, Short, Spacing, UniformCheck};
 use nap_core::Vec6;
@@ -407,13 +407,15 @@ impl Source {
         first: Option<Result<Numbered, FormatError>>,
     ) -> Result<Source, FormatError> {
         let base = lines.line_number();
+        // The workers share one pool of row vectors (see `Rows`).
+        let rows_pool: Pool<Vec<Row>> = Pool::default();
         let name = lines.name().to_string();
         let chunks = ParallelParse::spawn(
             lines.into_inner(),
             MAX_LINE,
             PARSE_THREADS,
-            || (),
-            move |_, chunk| parse_chunk(layout, chunk),
+            move || rows_pool.clone(),
+            move |pool, chunk| parse_chunk(layout, chunk, pool),
         )
         .map_err(|e| FormatError::io(&name, e))?;
         Ok(Source::Chunks {

@@ -169,6 +169,59 @@ fn cannot_start(e: io::Error) -> io::Error {
     io::Error::new(e.kind(), format!("cannot start a thread: {e}"))
 }
 
+/// Buffers handed back by the stage that is done with them to the stage
+/// that fills them, so that a long record reuses a few buffers instead of
+/// allocating (and the allocator mapping, zeroing and unmapping) one per
+/// batch: at these sizes (hundreds of kB) that cost the kernel a tenth of
+/// napfld's time. At most [`POOL`] are kept; more are freed.
+pub struct Pool<T>(Arc<Mutex<Vec<T>>>);
+
+/// Buffers a [`Pool`] keeps: the batches in flight, and a few more.
+const POOL: usize = 4 * DEPTH;
+
+impl<T> Clone for Pool<T> {
+    fn clone(&self) -> Self {
+        Pool(self.0.clone())
+    }
+}
+
+impl<T> Default for Pool<T> {
+    fn default() -> Self {
+        Pool(Arc::new(Mutex::new(Vec::new())))
+    }
+}
+
+impl<T> Pool<T> {
+    /// A buffer handed back, if any.
+    pub fn take(&self) -> Option<T> {
+        // A poisoned lock (a panicking thread) only costs the reuse.
+        self.0.lock().ok()?.pop()
+    }
+
+    /// Hands `item` back for reuse (or frees it, if the pool is full).
+    pub fn put(&self, item: T) {
+        if let Ok(mut v) = self.0.lock() {
+            if v.len() < POOL {
+                v.push(item);
+            }
+        }
+    }
+}
+
+impl<T> Pool<Vec<T>> {
+    /// An empty vector of at least `capacity`: one handed back, or new.
+    pub fn vec(&self, capacity: usize) -> Vec<T> {
+        match self.take() {
+            Some(mut v) => {
+                v.clear();
+                v.reserve(capacity);
+                v
+            }
+            None => Vec::with_capacity(capacity),
+        }
+    }
+}
+
 /// Bytes of input per chunk handed to a parser: large enough that a chunk
 /// holds a thousand rows (the channel and thread costs vanish), small enough
 /// that the chunks in flight stay in cache.
@@ -189,12 +242,22 @@ pub enum ChunkEnd {
 
 /// A piece of the input: whole lines, the first of them starting where the
 /// previous chunk's last line ended.
-#[derive(Debug)]
 pub struct Chunk {
     /// The bytes, straight from the reads.
     pub bytes: Vec<u8>,
     /// How its last line ends.
     pub end: ChunkEnd,
+    /// Where to hand `bytes` back when done with them (see [`Pool`]).
+    pub recycle: Pool<Vec<u8>>,
+}
+
+impl std::fmt::Debug for Chunk {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Chunk")
+            .field("bytes", &self.bytes.len())
+            .field("end", &self.end)
+            .finish()
+    }
 }
 
 /// A chunk's parse in the making: the parser's answer arrives here.
@@ -306,8 +369,9 @@ fn read_chunks<R: Read>(
     mut send: impl FnMut(Chunk) -> bool,
 ) -> io::Result<()> {
     let mut carry: Vec<u8> = Vec::new();
+    let pool = Pool::default();
     loop {
-        let mut bytes = Vec::with_capacity(CHUNK.max(carry.len() * 2));
+        let mut bytes = pool.vec(CHUNK.max(carry.len() * 2));
         bytes.append(&mut carry);
         let end = loop {
             if bytes.len() == bytes.capacity() {
@@ -331,7 +395,14 @@ fn read_chunks<R: Read>(
                 break ChunkEnd::Overlong;
             }
         };
-        if (end == ChunkEnd::Eof && bytes.is_empty()) || !send(Chunk { bytes, end }) {
+        let recycle = pool.clone();
+        if (end == ChunkEnd::Eof && bytes.is_empty())
+            || !send(Chunk {
+                bytes,
+                end,
+                recycle,
+            })
+        {
             return Ok(());
         }
         if end != ChunkEnd::Newline {
@@ -390,6 +461,8 @@ type Numbered<X> = (u64, X);
 pub struct ParallelWrite<T: Send + 'static, W: Send + 'static> {
     tx: Option<SyncSender<Numbered<Vec<T>>>>,
     batch: Vec<T>,
+    /// Batches the workers are done with, and byte buffers the writer is.
+    batches: Pool<Vec<T>>,
     seq: u64,
     workers: Vec<JoinHandle<Result<(), Numbered<io::Error>>>>,
     writer: Option<JoinHandle<io::Result<W>>>,
@@ -416,9 +489,12 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
         let rx = Arc::new(Mutex::new(rx));
         let make = Arc::new(make);
         let format = Arc::new(format);
+        let batches = Pool::default();
+        let buffers: Pool<Vec<u8>> = Pool::default();
         let mut started = ParallelWrite {
             tx: Some(tx),
             batch: Vec::new(),
+            batches: batches.clone(),
             seq: 0,
             workers: Vec::new(),
             writer: None,
@@ -426,6 +502,7 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
         for _ in 0..workers.max(1) {
             let (rx, btx) = (rx.clone(), btx.clone());
             let (make, format) = (make.clone(), format.clone());
+            let (batches, buffers) = (batches.clone(), buffers.clone());
             let worker = thread("nap-format").spawn(move || -> Result<(), Numbered<io::Error>> {
                 let mut state = make();
                 loop {
@@ -438,8 +515,12 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
                     let Ok((seq, batch)) = next else {
                         return Ok(());
                     };
-                    let mut bytes = Vec::with_capacity(batch.len() * ITEM_BYTES);
+                    let mut bytes = buffers.vec(batch.len() * ITEM_BYTES);
                     format(&mut state, &batch, &mut bytes).map_err(|e| (seq, e))?;
+                    let mut batch = batch;
+                    // What a batch holds is dropped here, its room kept.
+                    batch.clear();
+                    batches.put(batch);
                     if btx.send((seq, bytes)).is_err() {
                         return Ok(());
                     }
@@ -458,6 +539,7 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
                 pending.insert(seq, bytes);
                 while let Some(b) = pending.remove(&next) {
                     out.write_all(&b)?;
+                    buffers.put(b);
                     next += 1;
                 }
             }
@@ -485,7 +567,7 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
     }
 
     fn send_batch(&mut self) -> io::Result<()> {
-        let full = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        let full = std::mem::replace(&mut self.batch, self.batches.vec(BATCH));
         let seq = self.seq;
         self.seq += 1;
         let sent = self

@@ -32,7 +32,7 @@ mod field;
 use crate::error::ParseError;
 use crate::experimental::EXPERIMENTAL_NAMES;
 use crate::numbers::{is_comment_or_blank, parse_row, MAX_LINE};
-use crate::pipeline::{Chunk, ChunkEnd};
+use crate::pipeline::{Chunk, ChunkEnd, Pool};
 use crate::trace::TRACE_NAMES;
 use field::{lex_number, lex_skip};
 use nap_core::constants::G;
@@ -124,8 +124,9 @@ impl RowText {
     }
 }
 
-/// A chunk's samples and how it ended.
-#[derive(Debug, Default)]
+/// A chunk's samples and how it ended. Dropped, it hands its buffers back
+/// to the stages that fill them ([`Pool`]).
+#[derive(Default)]
 pub(crate) struct Rows {
     /// The chunk's text, which [`RowText`] points into.
     pub bytes: Vec<u8>,
@@ -135,6 +136,16 @@ pub(crate) struct Rows {
     pub lines: u64,
     /// The first error: its line within the chunk (1-based) and reason.
     pub error: Option<(u64, ParseError)>,
+    recycle: Option<(Pool<Vec<u8>>, Pool<Vec<Row>>)>,
+}
+
+impl Drop for Rows {
+    fn drop(&mut self) {
+        if let Some((bytes, rows)) = self.recycle.take() {
+            bytes.put(std::mem::take(&mut self.bytes));
+            rows.put(std::mem::take(&mut self.rows));
+        }
+    }
 }
 
 /// Bytes a sample row is expected to take at least (a trace row of
@@ -142,13 +153,19 @@ pub(crate) struct Rows {
 const ROW_BYTES: usize = 128;
 
 /// Parses the rows of `chunk` in `layout`; the chunk's text goes with them.
-pub(crate) fn parse_chunk(layout: Layout, chunk: Chunk) -> Rows {
+/// The rows' vector comes from `pool` (and goes back there with the
+/// chunk's bytes when the rows are dropped).
+pub(crate) fn parse_chunk(layout: Layout, chunk: Chunk, pool: &Pool<Vec<Row>>) -> Rows {
     let mut out = Rows {
-        rows: Vec::with_capacity(chunk.bytes.len() / ROW_BYTES),
-        ..Rows::default()
+        bytes: Vec::new(),
+        rows: pool.vec(chunk.bytes.len() / ROW_BYTES),
+        lines: 0,
+        error: None,
+        recycle: None,
     };
     parse_into(layout, &chunk.bytes, chunk.end, &mut out);
     out.bytes = chunk.bytes;
+    out.recycle = Some((chunk.recycle, pool.clone()));
     out
 }
 
@@ -347,6 +364,7 @@ mod tests {
         Chunk {
             bytes: text.as_bytes().to_vec(),
             end,
+            recycle: Pool::default(),
         }
     }
 
@@ -398,7 +416,7 @@ mod tests {
     /// The chunk parser's answer in the same terms. The line readers check
     /// that time increases; here the consumer does, so it is done after.
     fn by_chunk(layout: Layout, text: &str) -> (Vec<(u64, f64, Vec6)>, Option<(u64, String)>) {
-        let r = parse_chunk(layout, chunk(text, ChunkEnd::Eof));
+        let r = parse_chunk(layout, chunk(text, ChunkEnd::Eof), &Pool::default());
         let mut got = Vec::new();
         let mut prev: Option<f64> = None;
         for row in &r.rows {
@@ -414,7 +432,7 @@ mod tests {
             prev = Some(row.t);
             got.push((u64::from(row.line), row.t, row.m));
         }
-        (got, r.error.map(|(l, e)| (l, e.to_string())))
+        (got, r.error.as_ref().map(|(l, e)| (*l, e.to_string())))
     }
 
     fn same(layout: Layout, text: &str) {
@@ -437,7 +455,11 @@ mod tests {
     fn plain_rows_are_the_line_readers_rows() {
         let t = format!("{ROW}\n{}\n", ROW.replacen("0.001", "0.002", 1));
         same(Layout::Trace, &t);
-        let r = parse_chunk(Layout::Trace, chunk(&t, ChunkEnd::Newline));
+        let r = parse_chunk(
+            Layout::Trace,
+            chunk(&t, ChunkEnd::Newline),
+            &Pool::default(),
+        );
         assert_eq!(r.rows.len(), 2);
         assert_eq!(r.lines, 2);
         assert_eq!(r.rows[0].t, 0.001);
@@ -447,7 +469,11 @@ mod tests {
         );
         let seven = "0 1 2 3 4 5 6\n1,1,2,3,4,5,6\n2 1e3 -.5 3 4 5 6.\n";
         same(Layout::Seven { scale: 2.0 }, seven);
-        let r = parse_chunk(Layout::Seven { scale: 2.0 }, chunk(seven, ChunkEnd::Eof));
+        let r = parse_chunk(
+            Layout::Seven { scale: 2.0 },
+            chunk(seven, ChunkEnd::Eof),
+            &Pool::default(),
+        );
         assert_eq!(r.rows[2].m, Vec6::new(4.0, 5.0, 6.0, 2000.0, -1.0, 6.0));
     }
 
@@ -506,7 +532,9 @@ mod tests {
             Chunk {
                 bytes: b,
                 end: ChunkEnd::Newline,
+                recycle: Pool::default(),
             },
+            &Pool::default(),
         );
         assert_eq!(r.rows.len(), 1);
         assert_eq!(r.error, Some((2, ParseError::InvalidUtf8)));
@@ -520,7 +548,9 @@ mod tests {
             Chunk {
                 bytes: b.clone(),
                 end: ChunkEnd::Overlong,
+                recycle: Pool::default(),
             },
+            &Pool::default(),
         );
         assert_eq!(
             r.error,
@@ -535,7 +565,9 @@ mod tests {
             Chunk {
                 bytes: b,
                 end: ChunkEnd::Newline,
+                recycle: Pool::default(),
             },
+            &Pool::default(),
         );
         assert!(matches!(r.error, Some((1, ParseError::OutOfRange { .. }))));
     }
@@ -640,7 +672,9 @@ mod timing {
                     Chunk {
                         bytes: c.clone(),
                         end: ChunkEnd::Newline,
+                        recycle: Pool::default(),
                     },
+                    &Pool::default(),
                 );
                 rows += r.rows.len();
                 kept += r.rows.iter().filter(|r| r.text.keep & TAIL != 0).count();

@@ -32,6 +32,9 @@ const EXACT_POW10: [f64; 23] = [
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
 
+/// 10^0 ..= 10^7 as integers.
+const POW10_U64: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+
 /// Significant digits f64 holds faithfully (DBL_DIG): a decimal of at most
 /// this many digits reads as the f64 nearest it, and that f64 rounded to
 /// this many digits is the decimal again.
@@ -122,10 +125,15 @@ fn word(b: &[u8], i: usize) -> Option<u64> {
 /// with three multiplications (the SWAR method of Lemire's fast_float).
 #[inline(always)]
 fn eight_digits(w: u64) -> u64 {
+    eight_values(w.wrapping_sub(LO * u64::from(b'0')))
+}
+
+/// [`eight_digits`] of eight digit values (0 to 9 each, not ASCII).
+#[inline(always)]
+fn eight_values(mut v: u64) -> u64 {
     const MASK: u64 = 0x0000_00FF_0000_00FF;
     const MUL1: u64 = 0x000F_4240_0000_0064;
     const MUL2: u64 = 0x0000_2710_0000_0001;
-    let mut v = w.wrapping_sub(LO * u64::from(b'0'));
     v = v.wrapping_mul(10).wrapping_add(v >> 8);
     let v1 = (v & MASK).wrapping_mul(MUL1);
     let v2 = ((v >> 16) & MASK).wrapping_mul(MUL2);
@@ -265,8 +273,20 @@ impl Field {
             m = m * 100_000_000 + eight_digits(w);
             from += 8;
         }
-        for &c in b.get(from..to).unwrap_or_default() {
-            m = m * 10 + u64::from(c - b'0');
+        let rest = to - from;
+        match word(b, from) {
+            // The last 1 to 7 digits with one load: their values moved to
+            // the top of the word, zeros (leading zeros of the value)
+            // below them.
+            Some(w) if rest > 0 => {
+                let v = w.wrapping_sub(LO * u64::from(b'0')) << (8 * (8 - rest));
+                m = m * POW10_U64[rest] + eight_values(v);
+            }
+            _ => {
+                for &c in b.get(from..to).unwrap_or_default() {
+                    m = m * 10 + u64::from(c - b'0');
+                }
+            }
         }
         self.mantissa = m;
     }

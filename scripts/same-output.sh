@@ -8,7 +8,9 @@
 #   scripts/same-output.sh [BASE]
 #
 # Prints one line per invocation that differs (its tool and arguments) and
-# `same output: N of N invocations`; exits 1 if any differs. Needs cargo,
+# `same output: N of N invocations`; exits 1 if any differs. Tests that fail
+# with BASE's tools (tests of new behaviour) are named, and their
+# invocations compared like the others. Needs cargo,
 # git, bash, tar and sha256sum. Builds BASE in a temporary worktree (a few
 # minutes on two cores). A run whose output depends on thread timing would
 # show up as a difference; replay twice to tell.
@@ -60,8 +62,12 @@ EOF
   chmod +x "target/debug/$t"
 done
 echo "recording the invocations of the CLI tests" >&2
+# A test of behaviour the working tree adds fails against BASE's tools; its
+# invocations are recorded all the same (the harness runs every test), and
+# the replay below shows how they differ. The failing tests are named.
 for b in $tests; do "$b" --quiet < /dev/null > "$work/test.log" 2>&1 || {
-  echo "a test failed while recording: $b" >&2; cat "$work/test.log" >&2; exit 2; }
+  echo "tests failing with $base's tools (recorded all the same): $b" >&2
+  grep -E '^    [a-z_:]+$' "$work/test.log" | sed 's/^    /  /' >&2 || true; }
 done
 for t in $tools; do mv -f "$saved/$t" "target/debug/$t"; done
 compgen -G "$work/rec/*/tool" > /dev/null || { echo "nothing was recorded" >&2; exit 2; }

@@ -13,7 +13,7 @@ use crate::detect::{detect, FileKind};
 use crate::error::{FormatError, ParseError};
 use crate::experimental::ExperimentalReader;
 use crate::numbers::{LineReader, MAX_LINE};
-use crate::output::{open_input, open_input_send};
+use crate::output::open_input;
 use crate::pipeline::{ParallelParse, Pool, ReadAhead};
 use crate::rows::{parse_chunk, Layout, Row, Rows};
 use crate::trace::{sample_from_file_values, RawTraceReader, TraceFormat, TraceReader};
@@ -271,7 +271,7 @@ where
 
 /// Opens napfld's input, reads its header and starts its readers.
 fn measured_source(path: &str, name: &str) -> Result<Source, FormatError> {
-    let r = open_input_send(path).map_err(|e| FormatError::io(name, e))?;
+    let r = open_input(path).map_err(|e| FormatError::io(name, e))?;
     let mut lines = LineReader::new(r, name);
     if !lines.next_data_line()? {
         return Err(lines.error(ParseError::UnexpectedEof {
@@ -366,6 +366,11 @@ pub struct InputText(Rc<RefCell<VecDeque<Arc<Rows>>>>);
 
 impl InputText {
     fn push(&self, rows: &Arc<Rows>) {
+        if Rc::strong_count(&self.0) == 1 {
+            // The writer's end is gone (or never used): nobody copies.
+            self.0.borrow_mut().clear();
+            return;
+        }
         let mut q = self.0.borrow_mut();
         if q.len() == MAX_TEXT_CHUNKS {
             q.pop_front();

@@ -391,13 +391,18 @@ fn channel_record(
     // The unit the file states, converted to the toolchain's g or rad/s²
     // when it is one of acceleration; kept as written otherwise.
     let stated = channel.source.stated_unit().map(|(_, u)| u.to_string());
-    let unit = stated.as_deref().and_then(Unit::parse);
-    let (quantity, unit_text, values) = match (unit, stated) {
-        (Some(u), _) => {
-            let (quantity, text, div) = match u.quantity {
-                Quantity::Linear => (LINEAR, UNIT_G, G),
-                Quantity::Angular => (ANGULAR_ACC, UNIT_ANGULAR_ACC, 1.0),
-            };
+    let drawn = stated
+        .as_deref()
+        .and_then(Unit::parse)
+        .and_then(|u| match u.quantity {
+            Quantity::Linear => Some((u, LINEAR, UNIT_G, G)),
+            Quantity::Angular => Some((u, ANGULAR_ACC, UNIT_ANGULAR_ACC, 1.0)),
+            // Not an acceleration (an ISO-MME `AV` or time channel): drawn
+            // as written, like any other unit.
+            Quantity::AngularVelocity | Quantity::Time => None,
+        });
+    let (quantity, unit_text, values) = match (drawn, stated) {
+        (Some((u, quantity, text, div)), _) => {
             let mut out = Vec::with_capacity(n);
             for (index, &v) in channel.values.iter().enumerate() {
                 let x = u.convert(v) / div;

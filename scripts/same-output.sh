@@ -6,6 +6,7 @@
 # and their exit codes, stdout, stderr and the files they leave are compared.
 #
 #   scripts/same-output.sh [BASE]
+#   SAME_OUTPUT_TESTS="napfld hostile" scripts/same-output.sh [BASE]
 #
 # Prints one line per invocation that differs (its tool and arguments) and
 # `same output: N of N invocations`; exits 1 if any differs. Tests that fail
@@ -40,6 +41,18 @@ cargo build --quiet --bins
 mkdir -p "$work/bin-new"
 for t in $tools; do cp -p "target/debug/$t" "$work/bin-new/$t"; done
 tests=$(cargo test -p nap --no-run 2>&1 | sed -n 's/.*Executable tests\/.*(\(.*\))/\1/p')
+if [ -n "${SAME_OUTPUT_TESTS:-}" ]; then
+  # Only these test files (their names without .rs, e.g. "napfld hostile"):
+  # the recording keeps a copy of every invocation's directory, which for
+  # the whole suite takes tens of GB.
+  keep=""
+  for b in $tests; do
+    for n in $SAME_OUTPUT_TESTS; do
+      case $(basename "$b") in "$n"-*) keep="$keep $b" ;; esac
+    done
+  done
+  tests=$keep
+fi
 [ -n "$tests" ] || { echo "no CLI test binaries found" >&2; exit 2; }
 
 # 1. Record: each tool is a wrapper that saves its invocation, then runs

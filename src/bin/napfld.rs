@@ -6,15 +6,15 @@ use clap::Parser;
 use nap::bands::{write_band_run, BandRun};
 use nap::batch::output_channels;
 use nap::cli::{
-    coefficients, main_with, one_stdin, open_named, parse_hinted, record_error, reference_error,
-    require_input, wrong_tool, AtFlags, CapError, FlagHint, FormatArg, InterpArg, MethodArg,
-    PulseArgs, RunFlags,
+    coefficients, gap_warner, main_with, one_stdin, open_named, parse_hinted, record_error,
+    reference_error, require_input, wrong_tool, AtFlags, CapError, FlagHint, FormatArg, InterpArg,
+    MethodArg, PulseArgs, RunFlags,
 };
 use nap_core::{
     field_run, Arms, FieldMatrices, SampleStream, SystemMatrices, TimeGrid, TraceSample, Vec6,
 };
 use nap_io::description::OutputCfc;
-use nap_io::input::measured_samples_ahead;
+use nap_io::input::{measured_samples_ahead, InputText};
 use nap_io::isomme::{mme_for_output, write_test, CodeMap, OutTest};
 use nap_io::numbers::fmt_f64;
 use nap_io::output::{create_output, display_name, RunFiles};
@@ -198,6 +198,7 @@ fn write_run(
     samples: impl Iterator<Item = Result<TraceSample>>,
     header: &ReportHeader,
     args: &Args,
+    text: Option<InputText>,
 ) -> Result<()> {
     let mut reference = match &args.reference {
         None => None,
@@ -210,12 +211,13 @@ fn write_run(
         (Some(_), None) => None,
         _ => {
             let out = create_output(args.output.as_deref())?;
-            Some(parallel_trace_writer(
-                out,
-                args.format.into(),
-                header,
-                FORMAT_THREADS,
-            )?)
+            let mut sink = parallel_trace_writer(out, args.format.into(), header, FORMAT_THREADS)?;
+            if let Some(text) = text {
+                // The measured values pass through: their text is copied
+                // where it is what would be written.
+                sink.copy_text_of(text);
+            }
+            Some(sink)
         }
     };
     // The ISO-MME test is written from the whole trace (each channel file
@@ -329,16 +331,22 @@ fn run(args: Args) -> Result<()> {
         }
         let header = ReportHeader::new(start, dt, grid.t(grid.steps), Arms::equal(0.0));
         let run = field_run(fm, args.pulses.pulses(), grid, method, omega0);
-        return write_run(run.map(|s| s.map_err(anyhow::Error::from)), &header, &args);
+        let run = run.map(|s| s.map_err(anyhow::Error::from));
+        return write_run(run, &header, &args, None);
     };
     let name = display_name(path, true);
-    // Parsing runs on its own thread, ahead of the model.
-    let mut samples: Box<dyn Iterator<Item = Result<(f64, Vec6), CapError<FormatError>>>> =
-        Box::new(args.run.cap(measured_samples_ahead(path, &name), &name));
+    // Parsing runs on threads of its own, ahead of the model; the record
+    // must be uniformly sampled (docs/FORMATS.md).
+    let mut input = measured_samples_ahead(path, &name, gap_warner("napfld"));
     let mut end = args.run.end;
-    if end.is_none() && args.format == FormatArg::Report {
-        // The report layout states FTIME before the first sample; to know it
-        // the record is read whole (csv output streams).
+    // The report layout states FTIME before the first sample; to know it
+    // the record is read whole (csv output streams), and its text is not
+    // kept.
+    let whole = end.is_none() && args.format == FormatArg::Report;
+    let text = (!whole).then(|| input.text());
+    let mut samples: Box<dyn Iterator<Item = Result<(f64, Vec6), CapError<FormatError>>>> =
+        Box::new(args.run.cap(input, &name));
+    if whole {
         let all = samples.collect::<Result<Vec<_>, _>>()?;
         end = all.last().map(|s| s.0);
         samples = Box::new(all.into_iter().map(Ok));
@@ -371,6 +379,7 @@ fn run(args: Args) -> Result<()> {
         run.map(|s| s.map_err(|e| record_error(path, e))),
         &header,
         &args,
+        text,
     )
 }
 

@@ -49,6 +49,12 @@ impl<R: BufRead> ExperimentalReader<R> {
         }
     }
 
+    /// The line reader, positioned after the last sample read: to read the
+    /// rest another way ([`crate::rows`]).
+    pub(crate) fn into_lines(self) -> LineReader<R> {
+        self.lines
+    }
+
     /// The 1-based line of the last sample read (0 before the first).
     pub fn sample_line(&self) -> u64 {
         self.lines.line_number()

@@ -36,6 +36,7 @@ pub mod pipeline;
 pub mod record;
 pub mod reference;
 pub mod rewrite;
+pub(crate) mod rows;
 pub mod summary;
 pub mod trace;
 pub mod uds;

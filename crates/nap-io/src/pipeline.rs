@@ -1,9 +1,10 @@
 //! Streaming a long record through helper threads, so that it runs at the
-//! speed of its slowest stage rather than the sum of all of them: one thread
-//! reads and parses the input ahead of the consumer ([`ReadAhead`]); worker
-//! threads format the output and one more writes it, in order
-//! ([`ParallelWrite`]). napfld runs its model on the main thread between the
-//! two.
+//! speed of its slowest stage rather than the sum of all of them: the input
+//! is read in chunks cut at newlines and parsed on worker threads, in order
+//! ([`ParallelParse`]), or by one thread ahead of the consumer
+//! ([`ReadAhead`]); worker threads format the output and one more writes it,
+//! in order ([`ParallelWrite`]). napfld runs its model on the main thread
+//! between the two.
 //!
 //! Items travel in batches over bounded channels, so memory stays bounded (a
 //! few batches) whatever the record's length, and order is kept. Errors are
@@ -23,7 +24,7 @@
 //! its next batch or with the process.
 
 use std::collections::BTreeMap;
-use std::io::{self, Write};
+use std::io::{self, Read, Write};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::thread::{Builder, JoinHandle};
@@ -168,6 +169,281 @@ fn cannot_start(e: io::Error) -> io::Error {
     io::Error::new(e.kind(), format!("cannot start a thread: {e}"))
 }
 
+/// Buffers handed back by the stage that is done with them to the stage
+/// that fills them, so that a long record reuses a few buffers instead of
+/// allocating (and the allocator mapping, zeroing and unmapping) one per
+/// batch: at these sizes (hundreds of kB) that cost the kernel a tenth of
+/// napfld's time. At most [`POOL`] are kept; more are freed.
+pub struct Pool<T>(Arc<Mutex<Vec<T>>>);
+
+/// Buffers a [`Pool`] keeps: the batches in flight, and a few more.
+const POOL: usize = 4 * DEPTH;
+
+impl<T> Clone for Pool<T> {
+    fn clone(&self) -> Self {
+        Pool(self.0.clone())
+    }
+}
+
+impl<T> Default for Pool<T> {
+    fn default() -> Self {
+        Pool(Arc::new(Mutex::new(Vec::new())))
+    }
+}
+
+impl<T> Pool<T> {
+    /// A buffer handed back, if any.
+    pub fn take(&self) -> Option<T> {
+        // A poisoned lock (a panicking thread) only costs the reuse.
+        self.0.lock().ok()?.pop()
+    }
+
+    /// Hands `item` back for reuse (or frees it, if the pool is full).
+    pub fn put(&self, item: T) {
+        if let Ok(mut v) = self.0.lock() {
+            if v.len() < POOL {
+                v.push(item);
+            }
+        }
+    }
+}
+
+impl<T> Pool<Vec<T>> {
+    /// An empty vector of at least `capacity`: one handed back, or new.
+    pub fn vec(&self, capacity: usize) -> Vec<T> {
+        match self.take() {
+            Some(mut v) => {
+                v.clear();
+                v.reserve(capacity);
+                v
+            }
+            None => Vec::with_capacity(capacity),
+        }
+    }
+}
+
+/// Bytes of input per chunk handed to a parser: large enough that a chunk
+/// holds a thousand rows (the channel and thread costs vanish), small enough
+/// that the chunks in flight stay in cache.
+pub const CHUNK: usize = 1 << 18;
+
+/// How the last line of a [`Chunk`] ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChunkEnd {
+    /// With a newline, as every line before it does.
+    Newline,
+    /// At the end of the input, without a newline (or the chunk is empty).
+    Eof,
+    /// Not at all: the line outgrew the chunk and is longer than the
+    /// `max_line` bytes asked for; the chunk holds its first `max_line + 1`
+    /// bytes. Nothing follows.
+    Overlong,
+}
+
+/// A piece of the input: whole lines, the first of them starting where the
+/// previous chunk's last line ended.
+pub struct Chunk {
+    /// The bytes, straight from the reads.
+    pub bytes: Vec<u8>,
+    /// How its last line ends.
+    pub end: ChunkEnd,
+    /// Where to hand `bytes` back when done with them (see [`Pool`]).
+    pub recycle: Pool<Vec<u8>>,
+}
+
+impl std::fmt::Debug for Chunk {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Chunk")
+            .field("bytes", &self.bytes.len())
+            .field("end", &self.end)
+            .finish()
+    }
+}
+
+/// A chunk's parse in the making: the parser's answer arrives here.
+type Slot<P> = io::Result<Receiver<P>>;
+
+/// An input read in chunks cut after a newline, each parsed on one of a few
+/// worker threads, the results delivered in the input's order: so that
+/// parsing, the costly part of reading a text record, runs on as many cores
+/// as are free.
+///
+/// One thread reads the input straight into chunk buffers of about
+/// [`CHUNK`] bytes and hands each, with a one-shot reply channel, to the
+/// workers; the reply channels go to the consumer in order, so no result
+/// waits in a reordering buffer. Bounded channels keep a few chunks in
+/// flight. A read error ends the stream after the chunks before it.
+/// Dropped early, its threads stop when they next find the consumer gone.
+pub struct ParallelParse<P> {
+    order: Receiver<Slot<P>>,
+    threads: Vec<JoinHandle<()>>,
+}
+
+impl<P: Send + 'static> ParallelParse<P> {
+    /// Starts reading `r` (already past any header) with `workers` parsers,
+    /// each with its own state from `make`, parsing a chunk with `parse`.
+    /// A line is passed whole when it fits the chunk being read (the parser
+    /// checks line lengths); one that outgrows it and is longer than
+    /// `max_line` bytes ends the input with an [`ChunkEnd::Overlong`] chunk
+    /// of its first `max_line + 1` bytes, so that a chunk never holds more
+    /// than about `2 * max(CHUNK, max_line)` bytes whatever the input. A
+    /// thread that cannot be started is an error; the threads started before
+    /// it end (their channels close) and are joined.
+    pub fn spawn<R, S, M, F>(
+        r: R,
+        max_line: usize,
+        workers: usize,
+        make: M,
+        parse: F,
+    ) -> io::Result<ParallelParse<P>>
+    where
+        R: Read + Send + 'static,
+        S: 'static,
+        M: Fn() -> S + Send + Sync + 'static,
+        F: Fn(&mut S, Chunk) -> P + Send + Sync + 'static,
+    {
+        let workers = workers.max(1);
+        let (order_tx, order) = sync_channel::<Slot<P>>(DEPTH * workers);
+        let (work_tx, work_rx) = sync_channel::<(Chunk, SyncSender<P>)>(workers);
+        let work_rx = Arc::new(Mutex::new(work_rx));
+        let (make, parse) = (Arc::new(make), Arc::new(parse));
+        let mut started = ParallelParse {
+            order,
+            threads: Vec::new(),
+        };
+        for _ in 0..workers {
+            let (work_rx, make, parse) = (work_rx.clone(), make.clone(), parse.clone());
+            let worker = thread("nap-parse").spawn(move || {
+                let mut state = make();
+                loop {
+                    // The lock is held only to take the next chunk; a
+                    // poisoned lock means another worker panicked.
+                    let next = match work_rx.lock() {
+                        Ok(rx) => rx.recv(),
+                        Err(_) => return,
+                    };
+                    let Ok((chunk, reply)) = next else { return };
+                    // The consumer may have gone: nobody wants it then.
+                    let _unused = reply.send(parse(&mut state, chunk));
+                }
+            });
+            match worker {
+                Ok(h) => started.threads.push(h),
+                Err(e) => {
+                    // Closing the work channel ends the workers started.
+                    drop(work_tx);
+                    started.join();
+                    return Err(cannot_start(e));
+                }
+            }
+        }
+        let reader = thread("nap-read").spawn(move || {
+            read_chunks(r, max_line, |chunk| {
+                let (reply, answer) = sync_channel(1);
+                order_tx.send(Ok(answer)).is_ok() && work_tx.send((chunk, reply)).is_ok()
+            })
+            .unwrap_or_else(|e| {
+                // Delivered after the chunks before it; if the consumer has
+                // gone, nobody wants it.
+                let _unused = order_tx.send(Err(e));
+            });
+        });
+        match reader {
+            Ok(h) => started.threads.push(h),
+            Err(e) => {
+                // The closure, and with it the work channel, is dropped:
+                // the workers end.
+                started.join();
+                return Err(cannot_start(e));
+            }
+        }
+        Ok(started)
+    }
+}
+
+/// Reads `r` into chunks cut after their last newline and gives each to
+/// `send` until it returns false or the input ends.
+fn read_chunks<R: Read>(
+    mut r: R,
+    max_line: usize,
+    mut send: impl FnMut(Chunk) -> bool,
+) -> io::Result<()> {
+    let mut carry: Vec<u8> = Vec::new();
+    let pool = Pool::default();
+    loop {
+        let mut bytes = pool.vec(CHUNK.max(carry.len() * 2));
+        bytes.append(&mut carry);
+        let end = loop {
+            if bytes.len() == bytes.capacity() {
+                bytes.reserve(bytes.len());
+            }
+            let want = bytes.capacity() - bytes.len();
+            let before = bytes.len();
+            let got = (&mut r).take(want as u64).read_to_end(&mut bytes)?;
+            if let Some(i) = bytes[before..].iter().rposition(|&b| b == b'\n') {
+                carry.extend_from_slice(&bytes[before + i + 1..]);
+                bytes.truncate(before + i + 1);
+                break ChunkEnd::Newline;
+            }
+            if got == 0 {
+                break ChunkEnd::Eof;
+            }
+            // No newline yet: the chunk is one unfinished line so far (the
+            // carry never holds a newline).
+            if bytes.len() > max_line {
+                bytes.truncate(max_line + 1);
+                break ChunkEnd::Overlong;
+            }
+        };
+        let recycle = pool.clone();
+        if (end == ChunkEnd::Eof && bytes.is_empty())
+            || !send(Chunk {
+                bytes,
+                end,
+                recycle,
+            })
+        {
+            return Ok(());
+        }
+        if end != ChunkEnd::Newline {
+            return Ok(());
+        }
+    }
+}
+
+impl<P> Iterator for ParallelParse<P> {
+    type Item = io::Result<P>;
+    fn next(&mut self) -> Option<io::Result<P>> {
+        match self.order.recv() {
+            Ok(Ok(answer)) => match answer.recv() {
+                Ok(p) => Some(Ok(p)),
+                // Its worker died before answering: it panicked.
+                Err(_) => {
+                    self.join();
+                    Some(Err(io::Error::other("a parser thread stopped")))
+                }
+            },
+            Ok(Err(e)) => Some(Err(e)),
+            Err(_) => {
+                self.join();
+                None
+            }
+        }
+    }
+}
+
+impl<P> ParallelParse<P> {
+    /// Waits for the threads once the stream has ended; re-raises a panic
+    /// (they cannot panic on input: the parsers return errors).
+    fn join(&mut self) {
+        for h in self.threads.drain(..) {
+            if let Err(p) = h.join() {
+                std::panic::resume_unwind(p);
+            }
+        }
+    }
+}
+
 /// A batch's place in the stream and its items (or bytes).
 type Numbered<X> = (u64, X);
 
@@ -185,6 +461,8 @@ type Numbered<X> = (u64, X);
 pub struct ParallelWrite<T: Send + 'static, W: Send + 'static> {
     tx: Option<SyncSender<Numbered<Vec<T>>>>,
     batch: Vec<T>,
+    /// Batches the workers are done with, and byte buffers the writer is.
+    batches: Pool<Vec<T>>,
     seq: u64,
     workers: Vec<JoinHandle<Result<(), Numbered<io::Error>>>>,
     writer: Option<JoinHandle<io::Result<W>>>,
@@ -211,9 +489,12 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
         let rx = Arc::new(Mutex::new(rx));
         let make = Arc::new(make);
         let format = Arc::new(format);
+        let batches = Pool::default();
+        let buffers: Pool<Vec<u8>> = Pool::default();
         let mut started = ParallelWrite {
             tx: Some(tx),
             batch: Vec::new(),
+            batches: batches.clone(),
             seq: 0,
             workers: Vec::new(),
             writer: None,
@@ -221,6 +502,7 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
         for _ in 0..workers.max(1) {
             let (rx, btx) = (rx.clone(), btx.clone());
             let (make, format) = (make.clone(), format.clone());
+            let (batches, buffers) = (batches.clone(), buffers.clone());
             let worker = thread("nap-format").spawn(move || -> Result<(), Numbered<io::Error>> {
                 let mut state = make();
                 loop {
@@ -233,8 +515,12 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
                     let Ok((seq, batch)) = next else {
                         return Ok(());
                     };
-                    let mut bytes = Vec::with_capacity(batch.len() * ITEM_BYTES);
+                    let mut bytes = buffers.vec(batch.len() * ITEM_BYTES);
                     format(&mut state, &batch, &mut bytes).map_err(|e| (seq, e))?;
+                    let mut batch = batch;
+                    // What a batch holds is dropped here, its room kept.
+                    batch.clear();
+                    batches.put(batch);
                     if btx.send((seq, bytes)).is_err() {
                         return Ok(());
                     }
@@ -253,6 +539,7 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
                 pending.insert(seq, bytes);
                 while let Some(b) = pending.remove(&next) {
                     out.write_all(&b)?;
+                    buffers.put(b);
                     next += 1;
                 }
             }
@@ -262,6 +549,12 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
         started.writer = Some(writer.map_err(cannot_start)?);
         started.batch = Vec::with_capacity(BATCH);
         Ok(started)
+    }
+
+    /// True when the next item starts a batch (a worker formats it without
+    /// the items before it).
+    pub fn at_batch_start(&self) -> bool {
+        self.batch.is_empty()
     }
 
     /// Queues one item.
@@ -274,7 +567,7 @@ impl<T: Send + 'static, W: Write + Send + 'static> ParallelWrite<T, W> {
     }
 
     fn send_batch(&mut self) -> io::Result<()> {
-        let full = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        let full = std::mem::replace(&mut self.batch, self.batches.vec(BATCH));
         let seq = self.seq;
         self.seq += 1;
         let sent = self
@@ -520,5 +813,187 @@ mod tests {
         assert_eq!(stopped.recv_timeout(PATIENCE), Ok(()));
         // It read at most the batches in flight, not an endless input.
         assert!(yielded.load(Ordering::SeqCst) <= (DEPTH + 2) * BATCH);
+    }
+
+    /// An input read a few bytes at a time (as a pipe gives it), that
+    /// fails after `fail_after` bytes if asked, counts the bytes it gave
+    /// and says when it is dropped.
+    struct Trickle {
+        data: Vec<u8>,
+        at: usize,
+        piece: usize,
+        fail_after: Option<usize>,
+        given: Arc<AtomicUsize>,
+        dropped: Option<std::sync::mpsc::Sender<()>>,
+    }
+
+    impl Trickle {
+        fn new(data: Vec<u8>, piece: usize) -> Trickle {
+            Trickle {
+                data,
+                at: 0,
+                piece,
+                fail_after: None,
+                given: Arc::new(AtomicUsize::new(0)),
+                dropped: None,
+            }
+        }
+    }
+
+    impl Read for Trickle {
+        fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+            if self.fail_after.is_some_and(|n| self.at >= n) {
+                return Err(io::Error::other("the disk failed"));
+            }
+            let n = self.piece.min(buf.len());
+            // Endless (repeating) when the data is used up and there is no
+            // failure planned: for the early-drop test.
+            let mut k = 0;
+            while k < n {
+                if self.at >= self.data.len() {
+                    if self.dropped.is_none() {
+                        break;
+                    }
+                    self.at = 0;
+                }
+                buf[k] = self.data[self.at];
+                self.at += 1;
+                k += 1;
+            }
+            self.given.fetch_add(k, Ordering::SeqCst);
+            Ok(k)
+        }
+    }
+
+    impl Drop for Trickle {
+        fn drop(&mut self) {
+            if let Some(tx) = &self.dropped {
+                let _unused = tx.send(());
+            }
+        }
+    }
+
+    /// Chunks of `r`, as they come (each parse returns its chunk).
+    fn chunks_of(r: Trickle, max_line: usize, workers: usize) -> Vec<io::Result<Chunk>> {
+        ParallelParse::spawn(r, max_line, workers, || (), |_, c| c)
+            .expect("threads start")
+            .collect()
+    }
+
+    /// Lines of varied lengths, some long, the last without a newline.
+    fn text(lines: usize) -> Vec<u8> {
+        let mut t = Vec::new();
+        for i in 0..lines {
+            let len = (i * 7919) % 300 + if i % 97 == 0 { 5000 } else { 0 };
+            t.extend(std::iter::repeat_n(b'a' + (i % 26) as u8, len));
+            if i + 1 < lines {
+                t.push(b'\n');
+            }
+        }
+        t
+    }
+
+    #[test]
+    fn chunks_are_whole_lines_in_order_and_lose_nothing() {
+        let data = text(20_000);
+        assert!(data.len() > 10 * CHUNK);
+        for (piece, workers) in [(1 << 20, 1), (7, 2), (4096, 5)] {
+            let got = chunks_of(Trickle::new(data.clone(), piece), 1 << 20, workers);
+            let mut joined = Vec::new();
+            for (i, c) in got.iter().enumerate() {
+                let c = c.as_ref().expect("no read error");
+                let last = i + 1 == got.len();
+                // Every chunk but the last ends a line; the last ends the
+                // input, which has no final newline.
+                assert_eq!(
+                    c.end,
+                    if last {
+                        ChunkEnd::Eof
+                    } else {
+                        ChunkEnd::Newline
+                    }
+                );
+                assert!(last || c.bytes.last() == Some(&b'\n'));
+                assert!(!c.bytes.is_empty());
+                joined.extend_from_slice(&c.bytes);
+            }
+            assert!(joined == data, "pieces of {piece}, {workers} workers");
+        }
+        // An empty input has no chunk; one ended by a newline has no empty
+        // last chunk.
+        assert!(chunks_of(Trickle::new(Vec::new(), 10), 100, 2).is_empty());
+        let got = chunks_of(Trickle::new(b"a\nb\n".to_vec(), 1), 100, 2);
+        assert_eq!(got.len(), 1);
+        assert_eq!(got[0].as_ref().unwrap().bytes, b"a\nb\n");
+    }
+
+    #[test]
+    fn a_line_over_the_limit_ends_the_input() {
+        // A line that outgrows every chunk: cut at the limit.
+        let max = 1000;
+        let mut data = b"short\nlines\n".to_vec();
+        data.extend(std::iter::repeat_n(b'x', 3 * CHUNK));
+        data.extend_from_slice(b"\nnever read\n");
+        let got = chunks_of(Trickle::new(data, 64), max, 2);
+        let last = got.last().unwrap().as_ref().unwrap();
+        assert_eq!(last.end, ChunkEnd::Overlong);
+        assert_eq!(last.bytes.len(), max + 1);
+        assert!(last.bytes.iter().all(|&b| b == b'x'));
+        let before: Vec<u8> = got[..got.len() - 1]
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert_eq!(before, b"short\nlines\n");
+        // A long line within a chunk is passed whole (the parser refuses
+        // it): nothing is lost or cut.
+        let mut data = b"short\n".to_vec();
+        data.extend(std::iter::repeat_n(b'x', max + 50));
+        data.extend_from_slice(b"\nafter\n");
+        let got = chunks_of(Trickle::new(data.clone(), 64), max, 2);
+        let joined: Vec<u8> = got
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert_eq!(joined, data);
+        // Exactly the limit is a line like any other.
+        let mut data = vec![b'y'; max];
+        data.extend_from_slice(b"\nz");
+        let got = chunks_of(Trickle::new(data.clone(), 64), max, 1);
+        let joined: Vec<u8> = got
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert_eq!(joined, data);
+    }
+
+    #[test]
+    fn a_read_error_comes_after_the_chunks_before_it() {
+        let data = text(20_000);
+        let mut r = Trickle::new(data.clone(), 1000);
+        r.fail_after = Some(3 * CHUNK + 10);
+        let got = chunks_of(r, 1 << 20, 3);
+        let (last, chunks) = got.split_last().unwrap();
+        assert_eq!(last.as_ref().unwrap_err().to_string(), "the disk failed");
+        let joined: Vec<u8> = chunks
+            .iter()
+            .flat_map(|c| c.as_ref().unwrap().bytes.clone())
+            .collect();
+        assert!(!chunks.is_empty() && data.starts_with(&joined));
+    }
+
+    #[test]
+    fn a_parse_dropped_early_stops_its_reader() {
+        let (tx, stopped) = channel();
+        let mut r = Trickle::new(b"endless line\n".to_vec(), 4096);
+        r.dropped = Some(tx);
+        let given = r.given.clone();
+        let mut p = ParallelParse::spawn(r, 1 << 20, 2, || (), |_, c: Chunk| c.bytes.len())
+            .expect("threads start");
+        assert!(p.next().is_some_and(|c| c.is_ok()));
+        drop(p);
+        // The reader ends when its next chunk finds no one waiting.
+        assert_eq!(stopped.recv_timeout(PATIENCE), Ok(()));
+        // It read the chunks in flight, not an endless input.
+        assert!(given.load(Ordering::SeqCst) <= (3 * DEPTH + 4) * CHUNK);
     }
 }

@@ -313,6 +313,33 @@ impl Field {
         parse_f64(std::str::from_utf8(token).ok()?).ok()
     }
 
+    /// [`Field::value`] and [`Field::is_shortest_of`] that value, together:
+    /// for a mantissa past 2^53 the check that formed the value has found
+    /// the distance the proof needs.
+    #[inline]
+    pub fn value_and_shortest(&self, token: &[u8]) -> Option<(f64, bool)> {
+        if !self.exact() || self.mantissa == 0 {
+            let x = self.value(token)?;
+            return Some((x, self.is_shortest_of(x)));
+        }
+        let Some((y, distance)) = decimal_to_f64_checked(self.mantissa, self.exp10) else {
+            let x = self.value(token)?;
+            return Some((x, self.is_shortest_of(x)));
+        };
+        let x = if self.negative { -y } else { y };
+        let shortest = match distance {
+            // No trailing zero (S is the mantissa, at the same scale) and
+            // the 16 or 17 digits that need step 3.
+            Some(d) if self.mantissa % 10 != 0 && self.digits <= MAX_SHORTEST_DIGITS => {
+                let n = self.digits;
+                let kk = n as i32 + self.exp10;
+                self.ryu_layout(n, self.exp10, kk) && y.is_normal() && ryu_writes(d, self.mantissa)
+            }
+            _ => self.is_shortest_of(x),
+        };
+        Some((x, shortest))
+    }
+
     /// True if the field's text is exactly the shortest round-trip form
     /// ryu writes for `x`, the field's value ([`crate::numbers::fmt_f64`]).
     /// False when it is not, or when that cannot be shown cheaply.
@@ -416,16 +443,36 @@ impl Field {
 ///   side); exactly half an ulp goes to the even mantissa.
 #[inline]
 fn decimal_to_f64(m: u64, e: i32) -> Option<f64> {
+    decimal_to_f64_checked(m, e).map(|(y, _)| y)
+}
+
+/// How far the decimal `S 10^-k` lies from `x`, in the units of the proof
+/// of [`Field::is_shortest_of`] (see [`nearest_is`]): `delta = V - S U`
+/// with `V = 4 M 5^k` (`x = M 2^E`) and `U = 2^sh`, `sh = 2 - E - k`.
+#[derive(Debug, Clone, Copy)]
+struct Distance {
+    delta: i128,
+    sh: i64,
+    p5: i128,
+    /// `x` is a power of two (its interval is narrower below).
+    power_of_two: bool,
+}
+
+/// [`decimal_to_f64`], and for a mantissa past 2^53 the [`Distance`] of
+/// `m 10^e` from the answer that its check found on the way.
+#[inline]
+fn decimal_to_f64_checked(m: u64, e: i32) -> Option<(f64, Option<Distance>)> {
     if m == 0 {
-        return Some(0.0);
+        return Some((0.0, None));
     }
     let k = usize::try_from(-i64::from(e)).ok();
     if m <= TWO_53 {
         let x = m as f64;
-        return match k {
+        let v = match k {
             Some(k) => EXACT_POW10.get(k).map(|&p| x / p),
             None => EXACT_POW10.get(usize::try_from(e).ok()?).map(|&p| x * p),
         };
+        return v.map(|v| (v, None));
     }
     let k = k.filter(|&k| (1..EXACT_POW10.len()).contains(&k))?;
     let mut y = m as f64 / EXACT_POW10[k];
@@ -453,7 +500,13 @@ fn decimal_to_f64(m: u64, e: i32) -> Option<f64> {
         } else if -diff > below || (-diff == below && odd) {
             y = f64::from_bits(bits - 1);
         } else {
-            return Some(y);
+            let d = Distance {
+                delta: -diff,
+                sh,
+                p5,
+                power_of_two: fraction == 0,
+            };
+            return Some((y, Some(d)));
         }
     }
     None
@@ -488,29 +541,39 @@ fn nearest_is(x: f64, s: u64, e: i32) -> bool {
     }
     let p5 = u128::from(POW5[k as usize]);
     let v = 4 * m * p5;
-    let unit = 1u128 << sh;
-    let half = unit >> 1;
-    let mut d = v >> sh;
-    let r = v & (unit - 1);
-    let delta: i128 = match r.cmp(&half) {
-        std::cmp::Ordering::Equal => return false,
-        std::cmp::Ordering::Less => r as i128,
-        std::cmp::Ordering::Greater => {
-            d += 1;
-            r as i128 - unit as i128
-        }
-    };
-    if d != u128::from(s) {
+    // S must be the integer nearest V / U (checked below); first that it
+    // is one of the two next to it, so that S U cannot overflow.
+    let d = v >> sh;
+    let s = u128::from(s);
+    if s != d && s != d + 1 {
         return false;
     }
-    let above = 2 * p5 as i128;
-    let below = if fraction == 0 { p5 as i128 } else { above };
-    let unit = unit as i128;
+    let delta = v as i128 - (s << sh) as i128;
+    ryu_writes(
+        Distance {
+            delta,
+            sh,
+            p5: p5 as i128,
+            power_of_two: fraction == 0,
+        },
+        s as u64,
+    )
+}
+
+/// Step 3's conditions on the distance of `S` from `x` ([`Distance`]): `S`
+/// is the integer nearest `V / U` (closer than half a unit: no tie), it
+/// lies strictly inside `x`'s rounding interval `(V - below, V + above)`,
+/// and the multiples of ten units next to it, `(S - r10) U` and `(S - r10
+/// + 10) U`, lie strictly outside `[V - below, V + above]`.
+#[inline]
+fn ryu_writes(d: Distance, s: u64) -> bool {
+    let unit = 1i128 << d.sh;
+    let above = 2 * d.p5;
+    let below = if d.power_of_two { d.p5 } else { above };
     let r10 = i128::from(s % 10);
-    // D strictly inside (V - below, V + above); the multiples of ten units
-    // next to D, (D - r10) U and (D - r10 + 10) U, strictly outside
-    // [V - below, V + above].
-    delta < below
+    let delta = d.delta;
+    2 * delta.abs() < unit
+        && delta < below
         && -delta < above
         && delta - below + r10 * unit > 0
         && (10 - r10) * unit - delta - above > 0
@@ -624,7 +687,11 @@ mod tests {
     fn proved(t: &str) -> Option<bool> {
         let f = field(t)?;
         let x = f.value(t.as_bytes())?;
-        Some(f.is_shortest_of(x))
+        let kept = f.is_shortest_of(x);
+        // The combined path gives the same value and the same answer.
+        let (y, both) = f.value_and_shortest(t.as_bytes())?;
+        assert_eq!((y.to_bits(), both), (x.to_bits(), kept), "{t}");
+        Some(kept)
     }
 
     /// The proof's one promise: what it calls the shortest form is what

@@ -290,12 +290,12 @@ fn plain_trace_row(b: &[u8], at: usize) -> Option<(usize, f64, Vec6, RowText)> {
         if ends_line(b, f.end) != (col == 15) {
             return None;
         }
-        let x = f.value(b.get(start..f.end)?)?;
+        let (x, shortest) = f.value_and_shortest(b.get(start..f.end)?)?;
         v[k] = x;
         // A linear value is written as m / G, m = x G: kept only if that
         // round trip gives x back, bit for bit.
         let written_is_x = !(4..=6).contains(&k) || ((x * G) / G).to_bits() == x.to_bits();
-        rt.set(k, start, f.end, written_is_x && f.is_shortest_of(x))?;
+        rt.set(k, start, f.end, written_is_x && shortest)?;
         start = f.end + 1;
     }
     let next = start.min(b.len());
@@ -329,15 +329,17 @@ fn plain_seven_row(b: &[u8], at: usize, scale: f64) -> Option<(usize, f64, Vec6,
         if ends_line(b, f.end) != (col == 6) {
             return None;
         }
-        let x = f.value(b.get(start..f.end)?)?;
-        *slot = x;
         // Columns t ax ay az wdotx wdoty wdotz: tokens 0, and 1..=3 for
-        // the angular m[0..3].
-        match col {
-            0 => rt.set(0, start, f.end, f.is_shortest_of(x))?,
-            4..=6 => rt.set(col - 3, start, f.end, f.is_shortest_of(x))?,
-            _ => {}
-        }
+        // the angular m[0..3]; the linear ones are never kept.
+        let token = b.get(start..f.end)?;
+        *slot = match col {
+            0 | 4..=6 => {
+                let (x, shortest) = f.value_and_shortest(token)?;
+                rt.set(col.saturating_sub(3), start, f.end, shortest)?;
+                x
+            }
+            _ => f.value(token)?,
+        };
         start = f.end + 1;
     }
     let next = start.min(b.len());

@@ -100,5 +100,5 @@ echo "input $(du -h "$work/in.csv" | cut -f1), $n samples, output identical to $
   "$(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 if [ "${KERNEL:-0}" = 1 ]; then
   cargo bench --quiet -p nap-core --bench kernel -- 'field/rk4-cubic' 2>/dev/null |
-    grep -E 'thrpt|^field' || true
+    grep -E 'rk4-cubic|thrpt' || true
 fi

@@ -665,7 +665,10 @@ mod tests {
 
     /// napfld's input `text` read line by line and checked as naplab's is:
     /// the samples (values and errors as text) and the gaps.
-    fn measured_by_lines(text: &[u8]) -> (Vec<Result<(f64, Vec6), String>>, Vec<Gap>) {
+    /// Samples (errors as text) and the gaps reported.
+    type Read = (Vec<Result<(f64, Vec6), String>>, Vec<Gap>);
+
+    fn measured_by_lines(text: &[u8]) -> Read {
         let mut gaps = Vec::new();
         let v = match reader(text, "u", 1.0, Group::Measured) {
             Err(e) => vec![Err(e.to_string())],
@@ -682,7 +685,7 @@ mod tests {
     }
 
     /// The same through [`measured_samples_ahead`] (chunks on threads).
-    fn measured_ahead(text: &[u8]) -> (Vec<Result<(f64, Vec6), String>>, Vec<Gap>) {
+    fn measured_ahead(text: &[u8]) -> Read {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("u");
         std::fs::write(&path, text).unwrap();
@@ -725,7 +728,7 @@ mod tests {
                 .map(|c| match c {
                     0 => crate::numbers::fmt_f64(t),
                     c if c % 5 == 0 => "0.0".to_string(),
-                    c => crate::numbers::fmt_f64((t * c as f64).sin() * 10f64.powi(c as i32 - 8)),
+                    c => crate::numbers::fmt_f64((t * c as f64).sin() * 10f64.powi(c - 8)),
                 })
                 .collect();
             text += &row.join(",");

@@ -330,7 +330,7 @@ impl Field {
         let shortest = match distance {
             // No trailing zero (S is the mantissa, at the same scale) and
             // the 16 or 17 digits that need step 3.
-            Some(d) if self.mantissa % 10 != 0 && self.digits <= MAX_SHORTEST_DIGITS => {
+            Some(d) if !self.mantissa.is_multiple_of(10) && self.digits <= MAX_SHORTEST_DIGITS => {
                 let n = self.digits;
                 let kk = n as i32 + self.exp10;
                 self.ryu_layout(n, self.exp10, kk) && y.is_normal() && ryu_writes(d, self.mantissa)
@@ -374,7 +374,7 @@ impl Field {
         }
         // S: the mantissa without its trailing zeros.
         let (mut digits, mut tz) = (self.mantissa, 0u32);
-        while digits % 10 == 0 {
+        while digits.is_multiple_of(10) {
             digits /= 10;
             tz += 1;
         }

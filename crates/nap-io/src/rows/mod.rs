@@ -136,8 +136,11 @@ pub(crate) struct Rows {
     pub lines: u64,
     /// The first error: its line within the chunk (1-based) and reason.
     pub error: Option<(u64, ParseError)>,
-    recycle: Option<(Pool<Vec<u8>>, Pool<Vec<Row>>)>,
+    recycle: Option<Recycle>,
 }
+
+/// Where a [`Rows`] hands its text and its rows back.
+type Recycle = (Pool<Vec<u8>>, Pool<Vec<Row>>);
 
 impl Drop for Rows {
     fn drop(&mut self) {
@@ -372,7 +375,10 @@ mod tests {
 
     /// What the line readers give for the same rows: samples with their
     /// lines, and the first error with its line.
-    fn by_lines(layout: Layout, text: &str) -> (Vec<(u64, f64, Vec6)>, Option<(u64, String)>) {
+    /// Samples with their lines, and the first error with its line.
+    type Read = (Vec<(u64, f64, Vec6)>, Option<(u64, String)>);
+
+    fn by_lines(layout: Layout, text: &str) -> Read {
         let mut got = Vec::new();
         match layout {
             Layout::Trace => {
@@ -417,7 +423,7 @@ mod tests {
 
     /// The chunk parser's answer in the same terms. The line readers check
     /// that time increases; here the consumer does, so it is done after.
-    fn by_chunk(layout: Layout, text: &str) -> (Vec<(u64, f64, Vec6)>, Option<(u64, String)>) {
+    fn by_chunk(layout: Layout, text: &str) -> Read {
         let r = parse_chunk(layout, chunk(text, ChunkEnd::Eof), &Pool::default());
         let mut got = Vec::new();
         let mut prev: Option<f64> = None;

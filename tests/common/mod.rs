@@ -235,6 +235,7 @@ pub fn fails_in(tool: &str, dir: &Path, args: &[&str], code: i32) -> String {
 /// Runs `cmd` in `dir`, feeding `stdin` (if any) on a thread so that a tool
 /// writing much before it reads all its input cannot deadlock the test.
 pub fn spawn_in(mut cmd: Command, dir: &Path, stdin: Option<&[u8]>) -> std::process::Output {
+    cap_file_size(&mut cmd);
     let mut child = cmd
         .current_dir(dir)
         .stdin(if stdin.is_some() {
@@ -259,6 +260,34 @@ pub fn spawn_in(mut cmd: Command, dir: &Path, stdin: Option<&[u8]>) -> std::proc
     }
     out
 }
+
+/// The most any file a tool writes in a test may take: far above what any
+/// test writes (the largest are tens of MB), far below a full disk.
+pub const FILE_SIZE_CAP: u64 = 2 << 30;
+
+/// Caps the size of every file the child (and what it starts) writes at
+/// [`FILE_SIZE_CAP`], as `ulimit -f` does: a run that does not stop (a
+/// test that failed before stopping it, a tool that loops) is ended by
+/// SIGXFSZ instead of filling the disk. Only the soft limit is set, so a
+/// test's own `ulimit -f` still works below it.
+#[cfg(unix)]
+pub fn cap_file_size(cmd: &mut Command) {
+    // SAFETY: `getrlimit` and `setrlimit` are async-signal-safe, as
+    // `pre_exec` requires, and only touch the child.
+    unsafe {
+        std::os::unix::process::CommandExt::pre_exec(cmd, || {
+            let mut lim: libc::rlimit = std::mem::zeroed();
+            if libc::getrlimit(libc::RLIMIT_FSIZE, &mut lim) == 0 && lim.rlim_cur > FILE_SIZE_CAP {
+                lim.rlim_cur = FILE_SIZE_CAP;
+                libc::setrlimit(libc::RLIMIT_FSIZE, &lim);
+            }
+            Ok(())
+        });
+    }
+}
+
+#[cfg(not(unix))]
+pub fn cap_file_size(_cmd: &mut Command) {}
 
 #[cfg(unix)]
 fn symlink_dir(src: &Path, dst: &Path) {

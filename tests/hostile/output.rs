@@ -436,6 +436,8 @@ fn start_long(dir: &Dir, script: &str) -> Running {
             Ok(())
         });
     }
+    // A run the test fails to stop ends at the cap, not at a full disk.
+    crate::common::cap_file_size(&mut cmd);
     let child = cmd.spawn().unwrap();
     let run = Running(child);
     let t0 = Instant::now();

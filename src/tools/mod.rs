@@ -7,6 +7,7 @@ pub mod conv;
 pub mod expfile;
 pub mod nap9;
 pub mod napcal;
+pub mod napfld;
 pub mod naplab;
 pub mod napplot;
 pub mod naptol;

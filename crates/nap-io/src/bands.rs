@@ -86,7 +86,6 @@ pub fn sd_file_values(b: &Band) -> [f64; QUANTITIES] {
 pub fn write_bands(mut w: impl Write, bands: &[Band]) -> io::Result<()> {
     writeln!(w, "{}", header())?;
     let mut row = TraceWriter::body(Vec::with_capacity(512), TraceFormat::Csv);
-    let mut num = ryu::Buffer::new();
     for b in bands {
         row.get_mut().clear();
         row.write_values(&file_values(&b.sample()))?;
@@ -100,7 +99,7 @@ pub fn write_bands(mut w: impl Write, bands: &[Band]) -> io::Result<()> {
                 ));
             }
             line.push(b',');
-            line.extend_from_slice(num.format_finite(v).as_bytes());
+            crate::numbers::push_f64(line, v);
         }
         line.push(b'\n');
         w.write_all(line)?;

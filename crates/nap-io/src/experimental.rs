@@ -104,7 +104,6 @@ impl<R: BufRead> Iterator for ExperimentalReader<R> {
 pub struct ExperimentalWriter<W: Write> {
     w: W,
     line: Vec<u8>,
-    num: ryu::Buffer,
 }
 
 impl<W: Write> ExperimentalWriter<W> {
@@ -113,7 +112,6 @@ impl<W: Write> ExperimentalWriter<W> {
         ExperimentalWriter {
             w,
             line: Vec::with_capacity(256),
-            num: ryu::Buffer::new(),
         }
     }
 
@@ -141,8 +139,7 @@ impl<W: Write> ExperimentalWriter<W> {
             if i > 0 {
                 self.line.push(b' ');
             }
-            self.line
-                .extend_from_slice(self.num.format_finite(x).as_bytes());
+            crate::numbers::push_f64(&mut self.line, x);
         }
         self.line.push(b'\n');
         self.w.write_all(&self.line)

@@ -210,48 +210,106 @@ pub fn parse_row(
 /// `x` in shortest round-trip form (`1.0`, `0.001`, `1e-7`, `-0.0`).
 /// NaN and infinities come out as `NaN`, `inf`, `-inf`, which no reader of
 /// this crate accepts; writers check for them first.
+///
+/// The text is ryu's (`ryu::Buffer::format`), byte for byte, the form every
+/// file nap writes has had; it is made by zmij, which finds the same
+/// shortest digits (Schubfach) and lays them out as ryu does except that it
+/// writes a positive exponent as `e+16` where ryu writes `e16`, so the `+`
+/// is taken out. zmij takes about 19 ns a number where ryu takes 33 (a
+/// trace's numbers, `scripts/bench-napfld.sh`); the unit tests compare the
+/// two over the special values and millions of random bit patterns.
 pub fn fmt_f64(x: f64) -> String {
-    ryu::Buffer::new().format(x).to_string()
+    let mut out = Vec::with_capacity(MAX_F64_LEN);
+    push_f64(&mut out, x);
+    // Only ASCII digits, `.`, `-`, `e`, `NaN` and `inf` are written.
+    String::from_utf8(out).unwrap_or_default()
+}
+
+/// An `f32` (a UDS field) in the shortest form that reads back to it as
+/// an `f32`, laid out as [`fmt_f64`] lays out an `f64` (ryu's text).
+pub fn fmt_f32(x: f32) -> String {
+    // The only `+` zmij writes is a positive exponent's (for an f32 from
+    // 1e9 or so up, not 1e16 as for an f64).
+    zmij::Buffer::new().format(x).replacen('+', "", 1)
 }
 
 /// Writes `x` in shortest round-trip form (see [`fmt_f64`]) without
 /// allocating.
 pub fn write_f64(w: &mut impl Write, x: f64) -> io::Result<()> {
-    w.write_all(ryu::Buffer::new().format(x).as_bytes())
+    let mut buf = zmij::Buffer::new();
+    let text = buf.format(x).as_bytes();
+    match plus_at(x, text) {
+        None => w.write_all(text),
+        Some(i) => {
+            w.write_all(&text[..i])?;
+            w.write_all(&text[i + 1..])
+        }
+    }
 }
 
 /// Most bytes a shortest round-trip f64 takes (`-2.2250738585072014e-308`).
 const MAX_F64_LEN: usize = 24;
 
+/// Where zmij's text of `x` has the `+` of a positive exponent, which ryu
+/// does not write. Both write a decimal exponent only below 1e-5 and from
+/// 1e16 up, so below 1e16 there is none to look for.
+#[inline(always)]
+fn plus_at(x: f64, text: &[u8]) -> Option<usize> {
+    if x.abs() < 1e16 {
+        return None;
+    }
+    text.iter().position(|&b| b == b'+')
+}
+
+/// Takes out of the text just appended to `out` (its last `n` bytes) the
+/// `+` of its exponent: out of the inner loop, for the rare large value.
+#[cold]
+#[inline(never)]
+fn drop_plus(out: &mut Vec<u8>, n: usize) {
+    let start = out.len() - n;
+    if let Some(i) = out[start..].iter().position(|&b| b == b'+') {
+        out.remove(start + i);
+    }
+}
+
+/// Appends `text` (at most 24 bytes) to `out` by two fixed-size copies that
+/// overlap, as memcpy does inside: `extend_from_slice` of a short slice of
+/// unknown length is a call to memcpy, which took 5 % of napfld's CPU.
+#[inline(always)]
+fn append_short(out: &mut Vec<u8>, text: &[u8]) {
+    let start = out.len();
+    if let (Some(head), Some(tail)) = (text.first_chunk::<16>(), text.last_chunk::<16>()) {
+        out.extend_from_slice(head);
+        out.truncate(start + text.len() - 16);
+        out.extend_from_slice(tail);
+    } else if let (Some(head), Some(tail)) = (text.first_chunk::<8>(), text.last_chunk::<8>()) {
+        out.extend_from_slice(head);
+        out.truncate(start + text.len() - 8);
+        out.extend_from_slice(tail);
+    } else {
+        out.extend_from_slice(text);
+    }
+}
+
 /// Appends `x` in shortest round-trip form (the text of [`fmt_f64`]) to
-/// `out`, formatted in place: the writers' inner loop, where copying each
-/// number out of a [`ryu::Buffer`] cost a tenth of a trace's output.
+/// `out`: the writers' inner loop.
 #[inline]
 pub fn push_f64(out: &mut Vec<u8>, x: f64) {
-    if !x.is_finite() {
-        out.extend_from_slice(ryu::Buffer::new().format(x).as_bytes());
-        return;
-    }
-    out.reserve(MAX_F64_LEN);
-    let len = out.len();
-    // SAFETY: `reserve` leaves room for at least MAX_F64_LEN bytes after
-    // `len`; ryu's `format64` writes at most 24 bytes there (its documented
-    // bound, for a finite `x`) and returns how many it wrote, all of them
-    // initialised ASCII, so the new length covers only written bytes.
-    unsafe {
-        let written = ryu::raw::format64(x, out.as_mut_ptr().add(len));
-        out.set_len(len + written);
+    let mut buf = zmij::Buffer::new();
+    let text = buf.format(x).as_bytes();
+    append_short(out, text);
+    if x.abs() >= 1e16 {
+        drop_plus(out, text.len());
     }
 }
 
 /// Writes `values` separated by `sep` and ends the line.
 pub(crate) fn write_row(w: &mut impl Write, values: &[f64], sep: &str) -> io::Result<()> {
-    let mut buf = ryu::Buffer::new();
     for (i, &v) in values.iter().enumerate() {
         if i > 0 {
             w.write_all(sep.as_bytes())?;
         }
-        w.write_all(buf.format(v).as_bytes())?;
+        write_f64(w, v)?;
     }
     w.write_all(b"\n")
 }
@@ -402,6 +460,112 @@ impl<R: BufRead> LineReader<R> {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// The three ways out (`push_f64`, `fmt_f64`, `write_f64`) of `x`,
+    /// checked to agree, and ryu's text of it.
+    fn ours_and_ryus(x: f64) -> (String, String) {
+        let mut pushed = b"x,".to_vec();
+        push_f64(&mut pushed, x);
+        let mut written = Vec::new();
+        write_f64(&mut written, x).unwrap();
+        let formatted = fmt_f64(x);
+        assert_eq!(&pushed[2..], formatted.as_bytes(), "push_f64 of {x:e}");
+        assert_eq!(written, formatted.as_bytes(), "write_f64 of {x:e}");
+        (formatted, ryu::Buffer::new().format(x).to_string())
+    }
+
+    #[test]
+    fn numbers_are_written_as_ryu_writes_them() {
+        let mut special = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            0.3,
+            1e-5,
+            1.2345e-5,
+            9.999999999999999e-6,
+            1e-6,
+            1e-7,
+            123456.0,
+            1e15,
+            9999999999999998.0,
+            1e16,
+            -1e16,
+            1.2345678901234568e16,
+            123456789012345680000.0,
+            1e21,
+            1e22,
+            1e100,
+            -1e300,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 2.0,
+            f64::from_bits(1),
+            -f64::from_bits(1),
+            f64::EPSILON,
+            std::f64::consts::PI,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        // Every power of ten and its neighbours, where the layouts switch.
+        for k in -325..=308 {
+            let p: f64 = format!("1e{k}").parse().unwrap();
+            special.extend([
+                p,
+                f64::from_bits(p.to_bits() + 1),
+                -f64::from_bits(p.to_bits().saturating_sub(1)),
+            ]);
+        }
+        for x in special {
+            let (ours, ryus) = ours_and_ryus(x);
+            assert_eq!(ours, ryus, "{x:e}");
+        }
+    }
+
+    #[test]
+    fn f32_values_are_written_as_ryu_writes_them() {
+        let mut bits: u32 = 0x7f4a_7c15;
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            1e-5,
+            1e-6,
+            1e16,
+            3.4e38,
+            1e-45,
+            f32::NAN,
+            f32::INFINITY,
+        ];
+        let random = (0..1_000_000).map(|_| {
+            bits ^= bits << 13;
+            bits ^= bits >> 17;
+            bits ^= bits << 5;
+            f32::from_bits(bits)
+        });
+        for x in special.into_iter().chain(random) {
+            assert_eq!(fmt_f32(x), ryu::Buffer::new().format(x), "{x:e}");
+        }
+    }
+
+    #[test]
+    fn random_bit_patterns_are_written_as_ryu_writes_them() {
+        // xorshift64: two million doubles of every exponent and sign.
+        let mut bits: u64 = 0x9e37_79b9_7f4a_7c15;
+        for _ in 0..2_000_000 {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            let x = f64::from_bits(bits);
+            let (ours, ryus) = ours_and_ryus(x);
+            assert_eq!(ours, ryus, "bits {bits:#x}");
+        }
+    }
 
     fn nums(line: &str) -> Result<Vec<f64>, ParseError> {
         let mut out = [0.0; 32];

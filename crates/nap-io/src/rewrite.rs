@@ -189,7 +189,6 @@ impl<'a> TextNumbers<'a> {
     /// (it would not read back) or an edit out of order or range.
     pub fn rewrite(&self, edits: &[(usize, f64)]) -> Result<String, usize> {
         let mut out = String::with_capacity(self.text.len() + self.text.len() / 4);
-        let mut buf = ryu::Buffer::new();
         let mut copied = 0;
         let mut last: Option<usize> = None;
         for &(i, v) in edits {
@@ -198,7 +197,7 @@ impl<'a> TextNumbers<'a> {
             }
             let t = self.token(i).ok_or(i)?;
             last = Some(i);
-            let new = buf.format_finite(v);
+            let new = crate::numbers::fmt_f64(v);
             // The spaces just before the token, on its line.
             let before = &self.text.as_bytes()[copied..t.start];
             let run = before.iter().rev().take_while(|&&b| b == b' ').count();
@@ -212,7 +211,7 @@ impl<'a> TextNumbers<'a> {
             for _ in 0..spaces {
                 out.push(' ');
             }
-            out.push_str(new);
+            out.push_str(&new);
             copied = t.end;
         }
         out.push_str(&self.text[copied..]);

@@ -57,11 +57,11 @@ fn check_record(record: &str) -> io::Result<()> {
 
 /// A value's text: shortest round trip, empty for NaN (not computed). An
 /// infinity has no text any reader accepts and is refused.
-fn value_text(s: &Summary, i: usize, v: f64, buf: &mut ryu::Buffer) -> io::Result<String> {
+fn value_text(s: &Summary, i: usize, v: f64) -> io::Result<String> {
     if v.is_nan() {
         Ok(String::new())
     } else if v.is_finite() {
-        Ok(buf.format_finite(v).to_string())
+        Ok(crate::numbers::fmt_f64(v))
     } else {
         Err(io::Error::new(
             io::ErrorKind::InvalidData,
@@ -92,7 +92,6 @@ fn record_field(record: &str) -> String {
 
 /// Writes the header row and one CSV row per summary.
 pub fn write_csv(mut w: impl Write, rows: &[Summary]) -> io::Result<()> {
-    let mut buf = ryu::Buffer::new();
     let mut text = csv_header();
     text.push('\n');
     for s in rows {
@@ -100,7 +99,7 @@ pub fn write_csv(mut w: impl Write, rows: &[Summary]) -> io::Result<()> {
         text.push_str(&record_field(&s.record));
         for (i, v) in s.values().into_iter().enumerate() {
             text.push(',');
-            text.push_str(&value_text(s, i, v, &mut buf)?);
+            text.push_str(&value_text(s, i, v)?);
         }
         text.push('\n');
     }
@@ -130,7 +129,6 @@ fn json_string(s: &str) -> String {
 /// Writes the summaries as a JSON array of objects with the keys of
 /// [`SUMMARY_FIELDS`], one object per line; NaN (not computed) as `null`.
 pub fn write_json(mut w: impl Write, rows: &[Summary]) -> io::Result<()> {
-    let mut buf = ryu::Buffer::new();
     w.write_all(b"[\n")?;
     for (k, s) in rows.iter().enumerate() {
         let mut line = format!(
@@ -139,7 +137,7 @@ pub fn write_json(mut w: impl Write, rows: &[Summary]) -> io::Result<()> {
             json_string(&s.record)
         );
         for (i, v) in s.values().into_iter().enumerate() {
-            let text = value_text(s, i, v, &mut buf)?;
+            let text = value_text(s, i, v)?;
             line.push(',');
             line.push_str(&json_string(SUMMARY_FIELDS[i + 1]));
             line.push(':');

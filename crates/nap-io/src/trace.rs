@@ -456,13 +456,12 @@ fn write_report_header(w: &mut impl Write, h: &ReportHeader) -> io::Result<()> {
 
 /// A header line of the report layout: each number after one blank.
 fn write_spaced(w: &mut impl Write, values: &[f64]) -> io::Result<()> {
-    let mut buf = ryu::Buffer::new();
     for &v in values {
         if !v.is_finite() {
             return Err(non_finite("a report header value", v));
         }
         w.write_all(b" ")?;
-        w.write_all(buf.format_finite(v).as_bytes())?;
+        crate::numbers::write_f64(w, v)?;
     }
     w.write_all(b"\n")
 }

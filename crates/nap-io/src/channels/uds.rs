@@ -55,7 +55,7 @@ pub(crate) fn uds_source(
     if !(c.sclfac == 0.0 || c.sclfac == 1.0) {
         return Err(unsupported(
             "SCLFAC",
-            ryu::Buffer::new().format(c.sclfac),
+            &crate::numbers::fmt_f32(c.sclfac),
             "scaled data are not supported (1.0 means unscaled)",
         ));
     }

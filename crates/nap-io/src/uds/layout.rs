@@ -62,7 +62,7 @@ impl FieldValue for f32 {
         Ok(())
     }
     fn show(&self) -> String {
-        ryu::Buffer::new().format(*self).to_string()
+        crate::numbers::fmt_f32(*self)
     }
 }
 

@@ -115,9 +115,8 @@ pub fn replace_y(bytes: &[u8], name: &str, y: &[f64]) -> Result<Vec<u8>, UdsErro
 /// Writes the values one per line, each in the shortest form that reads
 /// back to the identical `f64` (NHTSA's UDSConv layout: no header).
 pub fn write_values(mut w: impl Write, values: &[f64]) -> io::Result<()> {
-    let mut buf = ryu::Buffer::new();
     for &v in values {
-        w.write_all(buf.format(v).as_bytes())?;
+        crate::numbers::write_f64(&mut w, v)?;
         w.write_all(b"\n")?;
     }
     Ok(())
@@ -127,11 +126,10 @@ pub fn write_values(mut w: impl Write, values: &[f64]) -> io::Result<()> {
 /// `x,y` row per point in shortest round-trip form.
 pub fn write_columns(mut w: impl Write, x: &Abscissa, y: &[f64]) -> io::Result<()> {
     writeln!(w, "{},value", x.label)?;
-    let (mut bx, mut by) = (ryu::Buffer::new(), ryu::Buffer::new());
     for (&a, &b) in x.values.iter().zip(y) {
-        w.write_all(bx.format(a).as_bytes())?;
+        crate::numbers::write_f64(&mut w, a)?;
         w.write_all(b",")?;
-        w.write_all(by.format(b).as_bytes())?;
+        crate::numbers::write_f64(&mut w, b)?;
         w.write_all(b"\n")?;
     }
     Ok(())

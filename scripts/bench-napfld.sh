@@ -4,7 +4,8 @@
 #
 #   * CPU (user + sys) of napfld over CPU of the floor program
 #     (crates/nap-io/examples/csv_floor.rs: parse every number of the
-#     16-column csv trace and write it back with ryu, one thread);
+#     16-column csv trace and write it back with ryu, one thread), and over
+#     the same floor formatting with zmij, as napfld does (`csv_floor zmij`);
 #   * wall time of napfld over wall time of BASE's napfld (default: main);
 #   * with KERNEL=1, the correction kernel's throughput (criterion).
 #
@@ -74,12 +75,13 @@ run() {
     napfld) timed napfld "$new" --coef "$work/c.coef" --input "$work/in.csv" ;;
     base) timed base "$old" --coef "$work/c.coef" --input "$work/in.csv" ;;
     floor) timed floor "$floor" < "$work/in.csv" ;;
+    zfloor) timed zfloor "$floor" zmij < "$work/in.csv" ;;
   esac
 }
 echo "timing $rounds rounds" >&2
-order=(napfld base floor)
+order=(napfld base floor zfloor)
 for ((r = 0; r < rounds; r++)); do
-  for ((k = 0; k < 3; k++)); do run "${order[$(((r + k) % 3))]}"; done
+  for ((k = 0; k < 4; k++)); do run "${order[$(((r + k) % 4))]}"; done
 done
 
 median() { # column of file
@@ -89,11 +91,13 @@ median() { # column of file
 nw=$(median napfld 1) nc=$(median napfld 2)
 bw=$(median base 1) bc=$(median base 2)
 fw=$(median floor 1) fc=$(median floor 2)
+zw=$(median zfloor 1) zc=$(median zfloor 2)
 printf '%-22s %9s %9s\n' "median of $rounds runs" "wall (s)" "CPU (s)"
 printf '%-22s %9s %9s\n' "napfld (this tree)" "$nw" "$nc" "napfld ($base)" "$bw" "$bc" \
-  "floor (csv_floor)" "$fw" "$fc"
-awk -v nc="$nc" -v fc="$fc" -v nw="$nw" -v bw="$bw" -v bc="$bc" -v b="$base" 'BEGIN {
+  "floor (csv_floor)" "$fw" "$fc" "floor, zmij" "$zw" "$zc"
+awk -v nc="$nc" -v fc="$fc" -v zc="$zc" -v nw="$nw" -v bw="$bw" -v bc="$bc" -v b="$base" 'BEGIN {
   printf "napfld CPU / floor CPU      %.2fx   (target <= 1.0x)\n", nc / fc
+  printf "napfld CPU / zmij floor CPU %.2fx\n", nc / zc
   printf "napfld wall / %s wall   %.2fx   (target <= 0.6x)\n", b, nw / bw
   printf "napfld CPU / base CPU       %.2fx\n", nc / bc }'
 echo "input $(du -h "$work/in.csv" | cut -f1), $n samples, output identical to $base's;" \

@@ -13,6 +13,10 @@
 //! standard library's `f64` parser, ryu into one reused output line, no
 //! checks beyond what a parse needs. A number that is not one ends it with
 //! an error.
+//!
+//! `csv_floor zmij` formats with zmij instead, the formatter napfld uses
+//! (the same text, faster): the floor of a program that formats as fast as
+//! napfld does, printed beside the other.
 
 use std::io::{self, BufRead, BufWriter, Write};
 
@@ -24,6 +28,7 @@ fn main() -> io::Result<()> {
     let mut line = Vec::with_capacity(512);
     let mut out = Vec::with_capacity(512);
     let mut num = ryu::Buffer::new();
+    let zmij = std::env::args().nth(1).as_deref() == Some("zmij");
     // The header row passes through as it is.
     r.read_until(b'\n', &mut line)?;
     w.write_all(&line)?;
@@ -43,7 +48,11 @@ fn main() -> io::Result<()> {
             if i > 0 {
                 out.push(b',');
             }
-            out.extend_from_slice(num.format(x).as_bytes());
+            if zmij {
+                out.extend_from_slice(zmij::Buffer::new().format(x).as_bytes());
+            } else {
+                out.extend_from_slice(num.format(x).as_bytes());
+            }
         }
         out.push(b'\n');
         w.write_all(&out)?;

@@ -14,13 +14,16 @@
 # invocations compared like the others. Needs cargo,
 # git, bash, tar and sha256sum. Builds BASE in a temporary worktree (a few
 # minutes on two cores). A run whose output depends on thread timing would
-# show up as a difference; replay twice to tell.
+# show up as a difference; replay twice to tell. An invocation fed more
+# than 64 MiB on stdin (an endless stream) is run but not recorded.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
 base=${1:-$(git merge-base HEAD main)}
 work=$(mktemp -d)
 tools="conv creatmat expfile nap9 napcal napfld naplab uds2ascii"
+# The most of a tool's stdin that is recorded (see the wrapper below).
+stdin_cap=$((64 << 20))
 saved="$work/saved"
 mkdir -p "$work/rec" "$saved"
 
@@ -68,7 +71,15 @@ case "\$PWD" in
   *) echo tmp > "\$d/kind"; tar -C "\$PWD" -cf "\$d/cwd.tar" . 2>/dev/null || true ;;
 esac
 if [ -p /dev/stdin ] || [ -f /dev/stdin ]; then
-  cat > "\$d/stdin"; exec "$work/base-target/debug/$t" "\$@" < "\$d/stdin"
+  # At most stdin_cap bytes are kept: a test that pipes an endless stream
+  # (cat head /dev/zero | uds2ascii -) is not replayed, and the tool gets
+  # what was read and the rest of the stream, as without the recording.
+  head -c $((stdin_cap + 1)) > "\$d/stdin"
+  if [ "\$(stat -c %s "\$d/stdin")" -gt $stdin_cap ]; then
+    { cat "\$d/stdin"; rm -rf "\$d"; exec cat; } | "$work/base-target/debug/$t" "\$@"
+    exit "\${PIPESTATUS[1]}"
+  fi
+  exec "$work/base-target/debug/$t" "\$@" < "\$d/stdin"
 fi
 exec "$work/base-target/debug/$t" "\$@"
 EOF

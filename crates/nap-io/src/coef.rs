@@ -361,6 +361,7 @@ fn check_order<R: BufRead>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::finite;
     use proptest::prelude::*;
 
     fn sample_sys() -> SystemMatrices {
@@ -593,12 +594,6 @@ mod tests {
     fn garbage_is_an_error_not_a_panic() {
         let e = read_coefficients(&b"# [A+I]\n\xff\n"[..], "bin").unwrap_err();
         assert!(e.to_string().starts_with("bin:2: "), "{e}");
-    }
-
-    fn finite() -> impl Strategy<Value = f64> {
-        any::<u64>()
-            .prop_map(f64::from_bits)
-            .prop_filter("finite", |v| v.is_finite())
     }
 
     fn near_identity() -> impl Strategy<Value = SystemMatrices> {

@@ -136,6 +136,7 @@ pub fn write_error_terms<S: AsRef<str>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::finite;
     use proptest::prelude::*;
 
     const ERTERM003: &str = "\
@@ -320,12 +321,6 @@ mod tests {
         );
         assert_eq!(lines[5], "0.0, 0.0, 0.0, 0.0, -0.025, -0.025, 0.0");
         assert_eq!(lines.len(), 13);
-    }
-
-    fn finite() -> impl Strategy<Value = f64> {
-        any::<u64>()
-            .prop_map(f64::from_bits)
-            .prop_filter("finite", |v| v.is_finite())
     }
 
     fn error_terms() -> impl Strategy<Value = ErrorTerms> {

@@ -66,6 +66,20 @@ impl<R: BufRead> Iterator for Reader<R> {
     }
 }
 
+/// What kind of file `lines` holds, told from its first data line, which is
+/// handed back (unread) to the reader that understands it. An input with
+/// no data line is an error.
+fn first_kind<R: BufRead>(lines: &mut LineReader<R>) -> Result<FileKind, FormatError> {
+    if !lines.next_data_line()? {
+        return Err(lines.error(ParseError::UnexpectedEof {
+            expected: NO_INPUT.into(),
+        }));
+    }
+    let kind = detect(lines.text().as_bytes());
+    lines.unread();
+    Ok(kind)
+}
+
 /// The reader of `r` (called `name` in messages) and the kind of file it
 /// was taken for.
 fn reader<R: BufRead>(
@@ -75,14 +89,7 @@ fn reader<R: BufRead>(
     group: Group,
 ) -> Result<(FileKind, Reader<R>), FormatError> {
     let mut lines = LineReader::new(r, name);
-    if !lines.next_data_line()? {
-        return Err(lines.error(ParseError::UnexpectedEof {
-            expected: NO_INPUT.into(),
-        }));
-    }
-    let kind = detect(lines.text().as_bytes());
-    // Hand the first data line on to the reader that understands it.
-    lines.unread();
+    let kind = first_kind(&mut lines)?;
     let it = match kind {
         FileKind::Trace(_) => Reader::Trace(
             Box::new(TraceReader::from_raw(RawTraceReader::from_lines(lines)?)),
@@ -273,14 +280,7 @@ where
 fn measured_source(path: &str, name: &str) -> Result<Source, FormatError> {
     let r = open_input(path).map_err(|e| FormatError::io(name, e))?;
     let mut lines = LineReader::new(r, name);
-    if !lines.next_data_line()? {
-        return Err(lines.error(ParseError::UnexpectedEof {
-            expected: NO_INPUT.into(),
-        }));
-    }
-    let kind = detect(lines.text().as_bytes());
-    lines.unread();
-    Ok(match kind {
+    Ok(match first_kind(&mut lines)? {
         FileKind::Trace(TraceFormat::Csv) => {
             let lines = RawTraceReader::from_lines(lines)?.into_lines();
             Source::chunks(lines, Layout::Trace, None)?

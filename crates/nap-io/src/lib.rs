@@ -53,3 +53,17 @@ pub use trace::{
     file_values, sample_from_file_values, RawTraceReader, ReportHeader, TraceFormat, TraceReader,
     TraceWriter, TRACE_NAMES,
 };
+
+/// What the unit tests of several modules share.
+#[cfg(test)]
+pub(crate) mod testing {
+    use proptest::prelude::*;
+
+    /// Any finite f64, every bit pattern alike (subnormals, zeros of both
+    /// signs, the extremes).
+    pub fn finite() -> impl Strategy<Value = f64> {
+        any::<u64>()
+            .prop_map(f64::from_bits)
+            .prop_filter("finite", |v| v.is_finite())
+    }
+}

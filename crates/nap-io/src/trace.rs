@@ -786,6 +786,7 @@ impl<R: BufRead> Iterator for TraceReader<R> {
 mod tests {
     use super::*;
     use crate::numbers::tokens;
+    use crate::testing::finite;
     use proptest::prelude::*;
 
     fn count_tokens(line: &str) -> usize {
@@ -1088,12 +1089,6 @@ mod tests {
         assert_eq!(TraceFormat::detect("Time,wx"), Some(TraceFormat::Csv));
         assert_eq!(TraceFormat::detect("0 1 2 3 4 5 6"), None);
         assert_eq!(TraceFormat::detect(""), None);
-    }
-
-    fn finite() -> impl Strategy<Value = f64> {
-        any::<u64>()
-            .prop_map(f64::from_bits)
-            .prop_filter("finite", |v| v.is_finite())
     }
 
     proptest! {

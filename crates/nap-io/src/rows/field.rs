@@ -583,6 +583,7 @@ fn ryu_writes(d: Distance, s: u64) -> bool {
 mod tests {
     use super::*;
     use crate::numbers::fmt_f64;
+    use crate::testing::finite;
     use proptest::prelude::*;
 
     /// `t` read as one plain field, if it is one.
@@ -646,6 +647,17 @@ mod tests {
         }
     }
 
+    /// The field `t`'s value is the parser's, bit for bit.
+    fn value_is_the_parsers(t: &str) {
+        let f = field(t).unwrap();
+        let want = parse_f64(t).unwrap();
+        assert_eq!(
+            f.value(t.as_bytes()).map(f64::to_bits),
+            Some(want.to_bits()),
+            "{t}"
+        );
+    }
+
     #[test]
     fn values_are_the_parsers() {
         for t in [
@@ -672,13 +684,7 @@ mod tests {
             "4.35e-23",
             "0.000000000000000000000000001",
         ] {
-            let f = field(t).unwrap();
-            let want = parse_f64(t).unwrap();
-            assert_eq!(
-                f.value(t.as_bytes()).map(f64::to_bits),
-                Some(want.to_bits()),
-                "{t}"
-            );
+            value_is_the_parsers(t);
         }
     }
 
@@ -885,20 +891,8 @@ mod tests {
             "18446744073709551615e-5",
             "579664155835619.75",
         ] {
-            let f = field(t).unwrap();
-            let want = parse_f64(t).unwrap();
-            assert_eq!(
-                f.value(t.as_bytes()).map(f64::to_bits),
-                Some(want.to_bits()),
-                "{t}"
-            );
+            value_is_the_parsers(t);
         }
-    }
-
-    fn finite() -> impl Strategy<Value = f64> {
-        any::<u64>()
-            .prop_map(f64::from_bits)
-            .prop_filter("finite", |v| v.is_finite())
     }
 
     proptest! {

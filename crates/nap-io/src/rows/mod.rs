@@ -362,15 +362,25 @@ fn plain_seven_row(b: &[u8], at: usize, scale: f64) -> Option<(usize, f64, Vec6,
 mod tests {
     use super::*;
     use crate::numbers::{fmt_f64, LineReader};
+    use crate::testing::finite;
     use crate::trace::RawTraceReader;
     use proptest::prelude::*;
 
     fn chunk(text: &str, end: ChunkEnd) -> Chunk {
+        chunk_of(text.as_bytes().to_vec(), end)
+    }
+
+    fn chunk_of(bytes: Vec<u8>, end: ChunkEnd) -> Chunk {
         Chunk {
-            bytes: text.as_bytes().to_vec(),
+            bytes,
             end,
             recycle: Pool::default(),
         }
+    }
+
+    /// The trace rows of the chunk `bytes`.
+    pub(super) fn trace_rows(bytes: Vec<u8>, end: ChunkEnd) -> Rows {
+        parse_chunk(Layout::Trace, chunk_of(bytes, end), &Pool::default())
     }
 
     /// What the line readers give for the same rows: samples with their
@@ -535,15 +545,7 @@ mod tests {
     fn bytes_that_are_not_text_name_their_line() {
         let mut b = format!("{ROW}\n").into_bytes();
         b.extend_from_slice(b"\xff\xfe\n");
-        let r = parse_chunk(
-            Layout::Trace,
-            Chunk {
-                bytes: b,
-                end: ChunkEnd::Newline,
-                recycle: Pool::default(),
-            },
-            &Pool::default(),
-        );
+        let r = trace_rows(b, ChunkEnd::Newline);
         assert_eq!(r.rows.len(), 1);
         assert_eq!(r.error, Some((2, ParseError::InvalidUtf8)));
     }
@@ -551,15 +553,7 @@ mod tests {
     #[test]
     fn a_line_beyond_the_limit_is_too_long() {
         let mut b = vec![b'1'; MAX_LINE + 1];
-        let r = parse_chunk(
-            Layout::Trace,
-            Chunk {
-                bytes: b.clone(),
-                end: ChunkEnd::Overlong,
-                recycle: Pool::default(),
-            },
-            &Pool::default(),
-        );
+        let r = trace_rows(b.clone(), ChunkEnd::Overlong);
         assert_eq!(
             r.error,
             Some((1, ParseError::LineTooLong { limit: MAX_LINE }))
@@ -568,22 +562,8 @@ mod tests {
         // with a million digits).
         b.truncate(MAX_LINE);
         b.push(b'\n');
-        let r = parse_chunk(
-            Layout::Trace,
-            Chunk {
-                bytes: b,
-                end: ChunkEnd::Newline,
-                recycle: Pool::default(),
-            },
-            &Pool::default(),
-        );
+        let r = trace_rows(b, ChunkEnd::Newline);
         assert!(matches!(r.error, Some((1, ParseError::OutOfRange { .. }))));
-    }
-
-    fn finite() -> impl Strategy<Value = f64> {
-        any::<u64>()
-            .prop_map(f64::from_bits)
-            .prop_filter("finite", |v| v.is_finite())
     }
 
     proptest! {
@@ -675,15 +655,7 @@ mod timing {
             let mut rows = 0;
             let mut kept = 0;
             for c in &chunks {
-                let r = parse_chunk(
-                    Layout::Trace,
-                    Chunk {
-                        bytes: c.clone(),
-                        end: ChunkEnd::Newline,
-                        recycle: Pool::default(),
-                    },
-                    &Pool::default(),
-                );
+                let r = super::tests::trace_rows(c.clone(), ChunkEnd::Newline);
                 rows += r.rows.len();
                 kept += r.rows.iter().filter(|r| r.text.keep & TAIL != 0).count();
             }

@@ -917,6 +917,78 @@ fn a_failed_write_leaves_nothing_and_a_rewrite_replaces() {
     assert!(write_test(&d.path().join("file"), &second).is_err());
 }
 
+/// Every file under `dir`, relative, with its bytes.
+fn tree(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut v = Vec::new();
+    for e in fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            v.extend(
+                tree(&p)
+                    .into_iter()
+                    .map(|(r, b)| (Path::new(&e.file_name()).join(r), b)),
+            );
+        } else {
+            v.push((PathBuf::from(e.file_name()), fs::read(&p).unwrap()));
+        }
+    }
+    v.sort();
+    v
+}
+
+#[test]
+fn a_folder_holding_more_than_a_test_is_not_replaced() {
+    let test = out_test(None);
+    // Each of these is a folder a user keeps something in: writing a test
+    // over it would remove the extra entry with the folder.
+    let extras = [
+        "Photo/a.jpg",
+        "notes.txt",
+        "Channel/sub/x.001",
+        "CHANNEL/T1.001",
+        "Movie/clip.avi",
+    ];
+    for extra in extras {
+        let d = tempdir();
+        let target = d.path().join("keep");
+        write_test(&target, &test).unwrap();
+        let file = target.join(extra);
+        fs::create_dir_all(file.parent().unwrap()).unwrap();
+        fs::write(&file, "precious").unwrap();
+        let before = tree(&target);
+        let e = write_test(&target, &test).unwrap_err().to_string();
+        let first = Path::new(extra).components().next().unwrap();
+        let shown = if extra.starts_with("Channel/") {
+            "Channel/sub".to_string()
+        } else {
+            first.as_os_str().to_string_lossy().into_owned()
+        };
+        assert!(
+            e.starts_with(&format!("{}: exists and holds {shown},", target.display())),
+            "{extra}: {e}"
+        );
+        assert!(e.contains("not replaced"), "{e}");
+        assert_eq!(tree(&target), before, "{extra}: the folder changed");
+        assert_eq!(
+            fs::read_dir(d.path()).unwrap().count(),
+            1,
+            "{extra}: temporary files left"
+        );
+    }
+    // An empty folder, and a test folder with a second .mme, are replaced.
+    let d = tempdir();
+    let empty = d.path().join("empty");
+    fs::create_dir(&empty).unwrap();
+    write_test(&empty, &test).unwrap();
+    fs::write(empty.join("OLD.mme"), "x").unwrap();
+    write_test(&empty, &test).unwrap();
+    assert!(!empty.join("OLD.mme").exists());
+    assert_eq!(
+        IsoTest::open(&empty).unwrap().channels().len(),
+        test.channels.len()
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 

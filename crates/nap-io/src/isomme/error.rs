@@ -375,4 +375,15 @@ pub enum TestError {
     /// A writer target that exists and is not a folder (or not a file).
     #[error("{0}")]
     Target(&'static str),
+    /// An existing folder the writer would replace that holds something
+    /// an ISO-MME test written here does not (`<name>.mme` files, and
+    /// `Channel/` with files only): it is not the writer's to remove.
+    #[error(
+        "exists and holds {entry}, which is not part of an ISO-MME test (a `.mme` and \
+         `Channel/`): the folder is not replaced (remove it yourself, or choose another)"
+    )]
+    NotATestFolder {
+        /// The first such entry, relative to the folder.
+        entry: String,
+    },
 }

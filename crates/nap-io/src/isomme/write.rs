@@ -217,9 +217,46 @@ fn parent_of(p: &Path) -> PathBuf {
     }
 }
 
+/// The first entry of an existing folder that a test folder written here
+/// would not hold: anything but `*.mme` files and a `Channel/` folder of
+/// files. `None`: the folder is an ISO-MME test (or empty), and replacing
+/// it loses nothing but an earlier test.
+fn foreign_entry(dir: &Path) -> io::Result<Option<String>> {
+    let mut names: Vec<(String, fs::FileType)> = Vec::new();
+    for e in fs::read_dir(dir)? {
+        let e = e?;
+        names.push((e.file_name().to_string_lossy().into_owned(), e.file_type()?));
+    }
+    names.sort_by(|a, b| a.0.cmp(&b.0));
+    for (name, kind) in names {
+        let is_mme = Path::new(&name)
+            .extension()
+            .is_some_and(|x| x.eq_ignore_ascii_case("mme"));
+        if kind.is_file() && is_mme {
+            continue;
+        }
+        if kind.is_dir() && name == "Channel" {
+            let mut inner: Vec<(String, fs::FileType)> = Vec::new();
+            for e in fs::read_dir(dir.join(&name))? {
+                let e = e?;
+                inner.push((e.file_name().to_string_lossy().into_owned(), e.file_type()?));
+            }
+            inner.sort_by(|a, b| a.0.cmp(&b.0));
+            if let Some((n, _)) = inner.into_iter().find(|(_, k)| !k.is_file()) {
+                return Ok(Some(format!("Channel/{n}")));
+            }
+            continue;
+        }
+        return Ok(Some(name));
+    }
+    Ok(None)
+}
+
 /// Writes `test` as a folder at `dir` (which becomes the test folder,
 /// holding `<name>.mme` and `Channel/`), replacing an existing folder there
-/// only once the new one is complete.
+/// only once the new one is complete, and only when that folder holds an
+/// ISO-MME test and nothing else (`*.mme`, `Channel/` of files; else
+/// [`TestError::NotATestFolder`], and nothing is written).
 pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
     let target = dir.display().to_string();
     check(test, &target)?;
@@ -228,6 +265,11 @@ pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
             &target,
             TestError::Target("exists and is not a folder"),
         ));
+    }
+    if dir.is_dir() {
+        if let Some(entry) = foreign_entry(dir).map_err(|e| IsoError::io(&target, e))? {
+            return Err(IsoError::test(&target, TestError::NotATestFolder { entry }));
+        }
     }
     let io = |e: io::Error| IsoError::io(&target, e);
     let parent = parent_of(dir);

@@ -586,6 +586,46 @@ struct RawCriteria {
 // ---------------------------------------------------------------------------
 // Reading.
 
+/// The TOML reader's message in this format's words: serde's `invalid
+/// type: floating point `1e300`, expected i64` names Rust's types, writes
+/// a large float out in full (301 digits) and a too-large integer as an
+/// `i128`; it becomes `expected a whole number, found 1e300`.
+fn tidy_toml_message(msg: &str) -> String {
+    let ty = |t: &str| match t {
+        "i64" => "a whole number".to_string(),
+        "f64" => "a number".to_string(),
+        "a boolean" | "bool" => "true or false".to_string(),
+        other => other.to_string(),
+    };
+    let Some((what, expected)) = msg
+        .strip_prefix("invalid type: ")
+        .and_then(|m| m.rsplit_once(", expected "))
+    else {
+        return msg.to_string();
+    };
+    // `floating point `F``, `integer `N` as i128`, `string "s"`, `boolean `b``.
+    let value = |rest: &str| {
+        rest.split_once('`')
+            .map(|(v, tail)| (v.to_string(), tail.to_string()))
+    };
+    let found = if let Some((v, _)) = what.strip_prefix("floating point `").and_then(value) {
+        v.parse::<f64>().map_or(v, crate::numbers::fmt_f64)
+    } else if let Some((v, tail)) = what.strip_prefix("integer `").and_then(value) {
+        if tail.contains("128") {
+            format!("{v}, which is too large (at most {})", i64::MAX)
+        } else {
+            v
+        }
+    } else if let Some((v, _)) = what.strip_prefix("boolean `").and_then(value) {
+        v
+    } else if let Some(v) = what.strip_prefix("string ") {
+        v.to_string()
+    } else {
+        what.to_string()
+    };
+    format!("expected {}, found {found}", ty(expected))
+}
+
 /// Reads the description `text`, called `name` in messages, resolving
 /// relative paths against `base_dir` (the description's folder) and
 /// checking that its inputs exist.
@@ -601,7 +641,10 @@ pub fn read_description(
     };
     let raw: Raw = toml::from_str(text).map_err(|e| {
         let line = e.span().map_or(1, |s| cx.line_of(s.start));
-        cx.err_at(line, DescriptionErrorKind::Toml(e.message().to_string()))
+        cx.err_at(
+            line,
+            DescriptionErrorKind::Toml(tidy_toml_message(e.message())),
+        )
     })?;
     if let Some(v) = &raw.version {
         if *v.get_ref() != FORMAT_VERSION {

@@ -440,14 +440,24 @@ fn cases(dir: &Path) -> Vec<(String, String)> {
         // Wrong types.
         (
             with("[processing]\ncfc = 1000.5\n"),
-            "d.toml:8: invalid type: floating point `1000.5`, expected i64".into(),
+            "d.toml:8: expected a whole number, found 1000.5".into(),
+        ),
+        (
+            with("[processing]\ncfc = 1e300\n"),
+            "d.toml:8: expected a whole number, found 1e300".into(),
+        ),
+        (
+            with("[processing]\ncfc = 100000000000000000000000\n"),
+            "d.toml:8: expected a whole number, found 100000000000000000000000, which is too \
+             large (at most 9223372036854775807)"
+                .into(),
         ),
         (
             replace(
                 "isomme = \"T07\"\n",
                 "isomme = \"T07\"\nsamples = \"all\"\n",
             ),
-            "d.toml:3: invalid type: string \"all\", expected i64".into(),
+            "d.toml:3: expected a whole number, found \"all\"".into(),
         ),
         (
             replace("arms = 1.5", "arms = \"big\""),

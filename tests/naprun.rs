@@ -426,3 +426,236 @@ fn html_gives_the_series_page_with_every_test_that_ran() {
         "HIC15 {hic} on the page"
     );
 }
+
+/// `series/x.toml`: T01's description named `x`, with `edit` applied to
+/// its text.
+fn variant(dir: &Dir, name: &str, edit: impl Fn(String) -> String) {
+    let t01 = dir.read("series/T01.toml");
+    dir.write(
+        &format!("series/{name}.toml"),
+        edit(t01.replace("name = \"T01\"", &format!("name = \"{name}\""))),
+    );
+}
+
+/// Every file under the series' folders (not `series/out`) and the
+/// package, with its bytes: what a run must leave as it found it.
+fn inputs_of(dir: &Dir) -> BTreeMap<PathBuf, Vec<u8>> {
+    tree(dir.path())
+        .into_iter()
+        .filter(|(k, _)| !k.starts_with("series/out") && k != Path::new("summary.csv"))
+        .collect()
+}
+
+#[test]
+fn an_output_over_the_tests_own_input_fails_that_test_and_the_others_run() {
+    // (edit of T01's outputs, the message after "naprun: series/x.toml: ").
+    type Edit = Box<dyn Fn(String) -> String>;
+    let set = |key: &'static str, value: &'static str| -> Edit {
+        Box::new(move |t: String| {
+            let line = match key {
+                "csv" => "csv = \"out/T01.csv\"",
+                _ => "isomme = \"out/T01\"",
+            };
+            assert!(t.contains(line));
+            t.replace(line, &format!("{key} = \"{value}\""))
+        })
+    };
+    let cases: Vec<(Edit, &str)> = vec![
+        (
+            set("csv", "x.toml"),
+            "outputs.csv series/x.toml is also the description series/x.toml: writing it would \
+             destroy the description",
+        ),
+        (
+            set("csv", "T01/T01.mme"),
+            "outputs.csv series/T01/T01.mme is also the test's input series/T01/T01.mme: writing \
+             it would destroy the input",
+        ),
+        (
+            set("csv", "T01/Channel/T01.004"),
+            "outputs.csv series/T01/Channel/T01.004 is also the test's input \
+             series/T01/Channel/T01.004: writing it would destroy the input",
+        ),
+        (
+            set("csv", "../nap9/package.dat"),
+            "outputs.csv series/../nap9/package.dat is also the test's input \
+             series/../nap9/package.dat: writing it would destroy the input",
+        ),
+        (
+            set("isomme", "T01"),
+            "outputs.isomme series/T01 is also the test's input series/T01: writing it would \
+             destroy the input",
+        ),
+        (
+            set("isomme", "T01/Channel"),
+            "outputs.isomme series/T01/Channel is a folder that holds the test's input \
+             series/T01/Channel/T01.001: writing it would destroy the input",
+        ),
+        (
+            set("isomme", "."),
+            "outputs.isomme series/. is a folder that holds the description series/x.toml: \
+             writing it would destroy the description",
+        ),
+        (
+            set("csv", "out/T01/x.csv"),
+            "outputs.isomme series/out/T01 is a folder that holds outputs.csv \
+             series/out/T01/x.csv: one output would overwrite or remove the other",
+        ),
+    ];
+    for (edit, want) in cases {
+        let dir = Dir::new();
+        series_copy(dir.path());
+        variant(&dir, "x", &edit);
+        let before = inputs_of(&dir);
+        let r = naprun(
+            dir.path(),
+            &["-q", "--summary", "summary.csv", "series/x.toml", SERIES[1]],
+        );
+        assert_eq!(r.code, 1, "{want}: {}", r.stderr);
+        assert_eq!(
+            r.stderr,
+            format!(
+                "naprun: series/x.toml: {want} (choose another output)\n\
+                 naprun: 1 of 2 tests failed\n"
+            )
+        );
+        assert!(inputs_of(&dir) == before, "{want}: an input changed");
+        let summary = dir.read("summary.csv");
+        let records: Vec<&str> = summary.lines().skip(1).map(|l| &l[..3]).collect();
+        assert_eq!(records, ["T02"], "{want}");
+        assert!(!dir.join("series/out/T01").exists() && !dir.join("series/out/T01.csv").exists());
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn an_output_named_by_a_link_is_compared_by_what_it_names() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    let s = dir.join("series");
+    std::os::unix::fs::symlink("T01/T01.mme", s.join("soft.csv")).unwrap();
+    fs::hard_link(s.join("T01/Channel/T01.002"), s.join("hard.csv")).unwrap();
+    std::os::unix::fs::symlink("T01", s.join("folder")).unwrap();
+    let cases = [
+        (
+            "soft.csv",
+            "outputs.csv series/soft.csv is also the test's input series/T01/T01.mme",
+        ),
+        (
+            "hard.csv",
+            "outputs.csv series/hard.csv is also the test's input series/T01/Channel/T01.002",
+        ),
+        ("folder/new.csv", ""),
+    ];
+    for (csv, want) in cases {
+        variant(&dir, "x", |t| {
+            t.replace("csv = \"out/T01.csv\"", &format!("csv = \"{csv}\""))
+        });
+        let before = inputs_of(&dir);
+        let r = naprun(dir.path(), &["-q", "series/x.toml"]);
+        assert!(
+            inputs_of(&dir) == before || want.is_empty(),
+            "{csv}: an input changed"
+        );
+        if want.is_empty() {
+            // A new file in the input folder, through a link: nothing is
+            // lost, the test runs.
+            r.ok();
+            assert!(s.join("T01/new.csv").exists());
+        } else {
+            assert_eq!(r.code, 1);
+            assert_eq!(
+                r.stderr,
+                format!(
+                    "naprun: series/x.toml: {want}: writing it would destroy the input (choose \
+                     another output)\nnaprun: 1 of 1 tests failed\n"
+                )
+            );
+        }
+    }
+}
+
+#[test]
+fn a_conflict_between_tests_or_with_the_summary_refuses_the_batch_and_writes_nothing() {
+    let cases: Vec<(Vec<&str>, &str)> =
+        vec![
+        (
+            vec!["series/T01.toml", "series/y.toml"],
+            "outputs.csv series/out/T01.csv of series/y.toml is also outputs.csv \
+             series/out/T01.csv of series/T01.toml: one output would overwrite or remove the \
+             other",
+        ),
+        (
+            vec!["series/z.toml", "series/T02.toml"],
+            "outputs.isomme series/T02 of series/z.toml is also the input series/T02 of \
+             series/T02.toml: writing it would destroy the input",
+        ),
+        (
+            vec!["--summary", "series/T01/Channel/T01.001", "series/T01.toml"],
+            "--summary series/T01/Channel/T01.001 is also the input series/T01/Channel/T01.001 \
+             of series/T01.toml: writing it would destroy the input",
+        ),
+        (
+            vec!["--summary", "series/out/T01.csv", "series/T01.toml"],
+            "--summary series/out/T01.csv is also outputs.csv series/out/T01.csv of \
+             series/T01.toml: one output would overwrite or remove the other",
+        ),
+        (
+            vec!["--html", "series/T02/T02.mme", "series/T01.toml", "series/T02.toml"],
+            "--html series/T02/T02.mme is also the input series/T02/T02.mme of \
+             series/T02.toml: writing it would destroy the input",
+        ),
+        (
+            vec!["--summary", "series/out/T01/s.csv", "series/T01.toml"],
+            "outputs.isomme series/out/T01 of series/T01.toml is a folder that holds \
+             --summary series/out/T01/s.csv: one output would overwrite or remove the other",
+        ),
+    ];
+    for (args, want) in cases {
+        let dir = Dir::new();
+        series_copy(dir.path());
+        // y: T01's outputs under another name; z: writes over T02's input.
+        variant(&dir, "y", |t| t);
+        variant(&dir, "z", |t| {
+            t.replace("isomme = \"out/T01\"", "isomme = \"T02\"")
+                .replace("csv = \"out/T01.csv\"", "csv = \"out/z.csv\"")
+        });
+        let before = tree(dir.path());
+        let mut all = vec!["-q"];
+        all.extend(&args);
+        let r = naprun(dir.path(), &all);
+        assert_eq!(r.code, 1, "{want}: {}", r.stderr);
+        assert_eq!(
+            r.stderr,
+            format!("naprun: {want} (choose another output); nothing was run\n")
+        );
+        assert!(r.stdout.is_empty(), "{want}");
+        assert!(tree(dir.path()) == before, "{want}: a file was written");
+    }
+}
+
+#[test]
+fn a_description_given_twice_is_refused() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    for (a, b, want) in [
+        (
+            "series/T01.toml",
+            "series/T01.toml",
+            "the description series/T01.toml is given twice",
+        ),
+        (
+            "series/T01.toml",
+            "./series/../series/T01.toml",
+            "the descriptions series/T01.toml and ./series/../series/T01.toml are one file",
+        ),
+    ] {
+        let r = naprun(dir.path(), &["-q", a, SERIES[1], b]);
+        assert_eq!(r.code, 1);
+        assert_eq!(
+            r.stderr,
+            format!("naprun: {want}: each test runs once (give it once)\n")
+        );
+        assert!(!dir.join("series/out").exists());
+    }
+}

@@ -25,6 +25,7 @@
 //! names the file (and line) it comes from, through the libraries' typed
 //! errors.
 
+pub mod files;
 pub mod run;
 pub mod test;
 

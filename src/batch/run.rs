@@ -2,7 +2,9 @@
 //! test reported while the others go on, the summary appended and flushed
 //! as each test ends (an interrupted batch keeps the rows it finished),
 //! then rewritten in the order of the command line; `--resume` skips the
-//! tests whose outputs are up to date.
+//! tests whose outputs are up to date. Before any of it, the batch's files
+//! are checked ([`super::files`]): no output may replace what a test reads
+//! or another output.
 //!
 //! **Up to date** (`--resume`): the test names at least one output (csv or
 //! ISO-MME), every output exists, the oldest of them (every file inside an
@@ -16,8 +18,9 @@
 //! is kept but its summary row, so a batch needs `jobs` records at a time,
 //! whatever the number of tests.
 
+use super::files::{batch_conflict, own_conflict, TestFiles};
 use super::test::{process, write_outputs, Corrected};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use nap_core::criteria::Summary;
 use nap_io::description::{read_description_path, Calibration, ChannelRef, TestDescription};
 use nap_io::summary::{csv_header, read_csv_path, write_csv};
@@ -39,9 +42,11 @@ pub struct BatchOptions {
     pub summary: Option<PathBuf>,
     /// Skip the tests whose outputs are up to date.
     pub resume: bool,
-    /// Draw each test's six-panel page for the series' `index.html`
-    /// ([`BatchReport::pages`]).
-    pub html: bool,
+    /// The series' page (`index.html`), which the caller writes from
+    /// [`BatchReport::pages`]: given, each test's six-panel page is drawn,
+    /// and the file is checked with the batch's other files
+    /// ([`super::files`]).
+    pub page: Option<PathBuf>,
 }
 
 /// What became of one test.
@@ -260,6 +265,42 @@ pub fn page_of(c: &Corrected) -> Result<TestSection> {
     })
 }
 
+/// A test's description (or the message that fails it), and whether
+/// `--resume` skips it (with the row it keeps).
+type Plan = (
+    usize,
+    Result<TestDescription, String>,
+    Option<Option<Summary>>,
+);
+
+/// The plan with its files checked ([`super::files`]): a test whose output
+/// would replace its own input or other output fails; a conflict between
+/// tests, or with the summary or the page, refuses the batch.
+fn check_files(mut plan: Vec<Plan>, paths: &[PathBuf], opts: &BatchOptions) -> Result<Vec<Plan>> {
+    let mut tests = Vec::with_capacity(plan.len());
+    for (i, d, _) in &mut plan {
+        let path = &paths[*i];
+        let files = match d {
+            Ok(desc) => TestFiles::new(*i, path, desc),
+            Err(_) => TestFiles::unread(*i, path),
+        };
+        if let Some(msg) = own_conflict(&files) {
+            *d = Err(format!("{}: {msg}", path.display()));
+        }
+        tests.push(files);
+    }
+    let failed: Vec<bool> = plan.iter().map(|p| p.1.is_err()).collect();
+    let extra: Vec<(&'static str, &Path)> = [("--summary", &opts.summary), ("--html", &opts.page)]
+        .into_iter()
+        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+        .collect();
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    if let Some(msg) = batch_conflict(&tests, &failed, &extra, &names) {
+        bail!(msg);
+    }
+    Ok(plan)
+}
+
 /// Runs the tests of `paths`. `progress` is called as each test ends (from
 /// the pool's threads) with its outcome; the summary (if asked) is written
 /// as they end, then rewritten whole in the order of `paths`.
@@ -282,11 +323,6 @@ pub fn run_batch(
         _ => HashMap::new(),
     };
     // Which tests are skipped is decided before anything is written.
-    type Plan = (
-        usize,
-        Result<TestDescription, String>,
-        Option<Option<Summary>>,
-    );
     let plan: Vec<Plan> = paths
         .iter()
         .enumerate()
@@ -302,6 +338,7 @@ pub fn run_batch(
             (i, d, skip)
         })
         .collect();
+    let plan = check_files(plan, paths, opts)?;
     let kept: Vec<Summary> = plan.iter().filter_map(|p| p.2.clone().flatten()).collect();
     let appender = Mutex::new(Appender::start(opts.summary.as_deref(), &kept)?);
     let jobs = opts.jobs.unwrap_or(0);
@@ -317,7 +354,7 @@ pub fn run_batch(
                 let status = match (d, skipped) {
                     (Err(e), _) => Status::Failed(e),
                     (Ok(_), Some(row)) => Status::Skipped(row),
-                    (Ok(d), None) => match one(&d, opts.html) {
+                    (Ok(d), None) => match one(&d, opts.page.is_some()) {
                         Ok((s, p)) => {
                             let mut a = appender
                                 .lock()

@@ -32,6 +32,11 @@ use std::process::ExitCode;
 /// description and every input (channel files, the ISO-MME test, the
 /// error-term or coefficient file), keeping its row from the summary file.
 /// Progress shows on a terminal (not with -q or when stderr is not one).
+///
+/// Nothing is written over what a test reads: before any test runs, a test
+/// whose output is (or, an ISO-MME folder, holds) one of its own inputs
+/// fails, and outputs that meet another test's files, the summary or the
+/// page, or a description given twice, refuse the whole batch.
 #[derive(Parser, Debug)]
 #[command(
     version,
@@ -85,7 +90,7 @@ fn run(args: Args) -> Result<()> {
         jobs: args.jobs.map(usize::from),
         summary: args.summary.clone(),
         resume: args.resume,
-        html: args.html.is_some(),
+        page: args.html.clone(),
     };
     let report = run_batch(&args.descriptions, &opts, &|o| {
         if let Status::Failed(e) = &o.status {

@@ -100,7 +100,7 @@ const MAX_LINKS: usize = 40;
 /// when it is not a link, the last link's target otherwise (which may not
 /// exist yet: a dangling link's target is where the output goes). Each
 /// relative link is read from its own link's directory, as the system does.
-pub(crate) fn final_target(path: &Path) -> io::Result<PathBuf> {
+pub fn final_target(path: &Path) -> io::Result<PathBuf> {
     let mut p = path.to_path_buf();
     for _ in 0..MAX_LINKS {
         match std::fs::symlink_metadata(&p) {

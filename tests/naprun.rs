@@ -425,6 +425,25 @@ fn html_gives_the_series_page_with_every_test_that_ran() {
         page.contains(&nap_plot::sig4(hic)),
         "HIC15 {hic} on the page"
     );
+    // With --resume every test is up to date and none is written again,
+    // but each is still on the page, drawn as before.
+    let written = mtime(&dir.join("series/out/T01.csv"));
+    let mut again = vec![
+        "-q",
+        "--resume",
+        "--html",
+        "index.html",
+        "--summary",
+        "summary.csv",
+    ];
+    again.extend(&SERIES[..2]);
+    naprun(dir.path(), &again).quiet_ok();
+    assert_eq!(mtime(&dir.join("series/out/T01.csv")), written, "T01 rerun");
+    assert_eq!(dir.read("summary.csv"), summary);
+    assert!(
+        dir.read("index.html") == page,
+        "the page of skipped tests differs"
+    );
 }
 
 /// `series/x.toml`: T01's description named `x`, with `edit` applied to

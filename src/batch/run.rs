@@ -11,7 +11,9 @@
 //! ISO-MME folder) is newer than the newest of its inputs (the description
 //! itself, each channel's file, every file of an ISO-MME test folder, the
 //! error-term or coefficient file), and, with a summary file, the summary
-//! already holds the test's row. A skipped test keeps that row.
+//! already holds the test's row. A skipped test keeps that row; with a
+//! page ([`BatchOptions::page`]) it is computed again in memory for its
+//! six-panel page (its outputs are not written again).
 //!
 //! Memory: each running test holds its record (nine raw channels and the
 //! 16-column trace, about 200 bytes a sample); nothing of a finished test
@@ -353,6 +355,17 @@ pub fn run_batch(
                 let mut page = None;
                 let status = match (d, skipped) {
                     (Err(e), _) => Status::Failed(e),
+                    // Up to date, but the page wants its traces: computed
+                    // again in memory, nothing written.
+                    (Ok(d), Some(row)) if opts.page.is_some() => {
+                        match process(&d).and_then(|c| page_of(&c)) {
+                            Ok(p) => {
+                                page = Some(p);
+                                Status::Skipped(row)
+                            }
+                            Err(e) => Status::Failed(format!("{}: {e:#}", path.display())),
+                        }
+                    }
                     (Ok(_), Some(row)) => Status::Skipped(row),
                     (Ok(d), None) => match one(&d, opts.page.is_some()) {
                         Ok((s, p)) => {

@@ -59,7 +59,8 @@ struct Args {
     #[arg(long)]
     resume: bool,
     /// Also write the series' page: the summary table and each test's
-    /// six-panel page (napplot --page six), one self-contained HTML file.
+    /// six-panel page (napplot --page six), one self-contained HTML file
+    /// (a test --resume skips is computed again in memory for it).
     #[arg(long, value_name = "index.html")]
     html: Option<PathBuf>,
     /// Test descriptions.

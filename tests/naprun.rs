@@ -678,3 +678,69 @@ fn a_description_given_twice_is_refused() {
         assert!(!dir.join("series/out").exists());
     }
 }
+
+#[test]
+fn channel_files_mixed_with_iso_mme_codes_give_the_tests_own_numbers() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    naprun(dir.path(), &["-q", "--summary", "t01.csv", SERIES[0]]).quiet_ok();
+    // a2z as a plain ASCII file of T01.007's values (in g, the same
+    // text), a3y as T01's ISO-MME channel file named by its path; the
+    // other seven by their codes in the test.
+    let chn = dir.read("series/T01/Channel/T01.007");
+    let lines: Vec<&str> = chn.lines().collect();
+    let first = lines
+        .iter()
+        .position(|l| l.starts_with("Data status"))
+        .unwrap()
+        + 1;
+    dir.write("series/a2z.txt", lines[first..].join("\n") + "\n");
+    variant(&dir, "m", |t| {
+        t.replace(
+            "isomme = \"T01\"\n",
+            "isomme = \"T01\"\nunit = \"g\"\na2z = { spec = \"a2z.txt\" }\n\
+             a3y = { spec = \"T01/Channel/T01.009\" }\n",
+        )
+        .replace("out/T01", "out/m")
+    });
+    naprun(dir.path(), &["-q", "--summary", "m.csv", "series/m.toml"]).quiet_ok();
+    assert!(
+        dir.read("series/out/m.csv") == dir.read("series/out/T01.csv"),
+        "the mixed record's trace differs from the test's"
+    );
+    let row = |f: &str| {
+        dir.read(f)
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split_once(',')
+            .unwrap()
+            .1
+            .to_string()
+    };
+    assert_eq!(row("m.csv"), row("t01.csv"));
+    // The output test copies the ISO-MME test's .mme.
+    let mme = dir.read("series/out/m/m.mme");
+    let title = |m: &str| {
+        m.lines()
+            .find(|l| l.starts_with("Title"))
+            .map(str::to_string)
+    };
+    assert_eq!(title(&mme), title(&dir.read("series/T01/T01.mme")));
+    // Without `unit`, the ASCII channel is refused by name.
+    variant(&dir, "m", |t| {
+        t.replace(
+            "isomme = \"T01\"\n",
+            "isomme = \"T01\"\na2z = { spec = \"a2z.txt\" }\n",
+        )
+        .replace("out/T01", "out/m2")
+    });
+    let r = naprun(dir.path(), &["-q", "series/m.toml"]);
+    assert_eq!(r.code, 1);
+    assert_eq!(
+        r.stderr,
+        "naprun: series/m.toml:8: channels.unit is missing: a2z is an ASCII channel file, which \
+         carries no unit (g, m/s**2, in/s**2, ...)\nnaprun: 1 of 1 tests failed\n"
+    );
+    assert!(!dir.join("series/out/m2.csv").exists());
+}

@@ -13,7 +13,7 @@ use nap_core::nine::{Nine, CHANNEL_NAMES};
 use nap_core::{
     field_run, Arms, Coefficients, SampleStream, SystemMatrices, TimeGrid, TraceSample, Vec6,
 };
-use nap_io::channels::{read_channel_path, time_base, Channel, Source, Timing};
+use nap_io::channels::{read_channel_path, read_ref, time_base, Channel, ReadOptions, Timing};
 use nap_io::description::{Calibration, ChannelRef, OutputCfc, Processing, TestDescription};
 use nap_io::isomme::{
     mme_for_output, write_test, CodeMap, Header, IsoTest, IsoUnit, OutChannel, OutTest,
@@ -126,10 +126,8 @@ fn times_of(base: &UniformTimes, n: usize) -> Vec<f64> {
 }
 
 /// Channels that are files (ASCII, UDS-1992, 7-column columns): read and
-/// lined up as nap9 does (`nap_io::channels::time_base`), each conditioned
-/// over its own whole record first, as napcfc would filter its file.
+/// lined up as nap9 does ([`line_up`]).
 fn read_files(d: &TestDescription, paths: &[&Path]) -> Result<Record> {
-    let ch = &d.channels;
     let mut read: Vec<Channel> = Vec::with_capacity(9);
     for p in paths {
         let s = p
@@ -137,6 +135,39 @@ fn read_files(d: &TestDescription, paths: &[&Path]) -> Result<Record> {
             .with_context(|| format!("{}: not UTF-8", p.display()))?;
         read.push(read_channel_path(s)?);
     }
+    line_up(d, read)
+}
+
+/// Channels of more than one kind (channel files beside ISO-MME codes or
+/// CSV columns): each read as nap9 reads its spec
+/// (`nap_io::channels::read_ref`), then lined up as [`read_files`] does;
+/// the first ISO-MME test named gives the output test its `.mme`.
+fn read_mixed(d: &TestDescription) -> Result<Record> {
+    let (opts, _) = ReadOptions::from_description(&d.channels);
+    let mut read: Vec<Channel> = Vec::with_capacity(9);
+    for (label, r) in CHANNEL_NAMES.iter().zip(&d.channels.refs) {
+        read.push(read_ref(r, &opts).with_context(|| format!("{}: channel {label}", d.file))?);
+    }
+    let mut rec = line_up(d, read)?;
+    let first_test = d.channels.refs.iter().find_map(|r| match r {
+        ChannelRef::IsoMme { test, .. } => Some(test),
+        _ => None,
+    });
+    if let Some(test) = first_test {
+        let t = IsoTest::open(test)?;
+        rec.mme = t.mme().cloned();
+        rec.instrumentation = t.chn().value("Instrumentation standard").map(String::from);
+        rec.iso = true;
+    }
+    Ok(rec)
+}
+
+/// Nine channels read whole, lined up on one time base as nap9 does
+/// (`nap_io::channels::time_base`), each conditioned over its own whole
+/// record first, as napcfc would filter its file, then converted to in/s^2
+/// (a channel without a unit, ASCII or a CSV column, by `channels.unit`).
+fn line_up(d: &TestDescription, read: Vec<Channel>) -> Result<Record> {
+    let ch = &d.channels;
     let roles: Vec<(&str, &Channel)> = CHANNEL_NAMES.iter().copied().zip(&read).collect();
     let samples = ch.samples.map(|n| n as usize);
     let tb = time_base(&roles, ch.dt, samples, 1)?;
@@ -144,12 +175,13 @@ fn read_files(d: &TestDescription, paths: &[&Path]) -> Result<Record> {
     for (label, c) in &roles {
         let n = c.values.len();
         let own = match &c.timing {
-            Timing::Unstated => {
-                let dt = ch
-                    .dt
-                    .ok_or_else(|| anyhow!("{}: no sample interval; give `dt`", c.name))?;
-                times_of(&UniformTimes::new(0.0, dt), n)
-            }
+            // From 0 at `dt`, as napcfc --dt times the file; without `dt`,
+            // at the times the other channels state (time_base has
+            // refused a record where none does).
+            Timing::Unstated => match ch.dt {
+                Some(dt) => times_of(&UniformTimes::new(0.0, dt), n),
+                None => (0..n).map(|i| tb.index_time(i)).collect(),
+            },
             Timing::Uniform(base) => times_of(base, n),
             Timing::Column(t) => t.clone(),
         };
@@ -160,12 +192,12 @@ fn read_files(d: &TestDescription, paths: &[&Path]) -> Result<Record> {
             ..(*c).clone()
         };
         let mut v = match (&conditioned.source, ch.unit) {
-            (Source::Ascii, Some(unit)) => conditioned
+            (s, Some(unit)) if s.is_unitless() => conditioned
                 .values
                 .iter()
                 .map(|&x| unit.to_toolchain(x))
                 .collect(),
-            (Source::Ascii, None) => bail!(
+            (s, None) if s.is_unitless() => bail!(
                 "{}: {} carries no unit; give `unit` in [channels]",
                 d.file,
                 c.name
@@ -247,10 +279,13 @@ fn read_uniform(d: &TestDescription) -> Result<Record> {
                         None,
                     )
                 }
-                ChannelRef::File(_) => bail!(
-                    "{}: channel {label}: naprun does not yet mix plain channel files with \
-                     ISO-MME channels or CSV columns",
-                    d.file
+                // `read_record` sends a record with channel files to
+                // `read_files` or `read_mixed`.
+                ChannelRef::File(p) => bail!(
+                    "{}: channel {label}: {} is a channel file, read with the others by \
+                     read_mixed",
+                    d.file,
+                    p.display()
                 ),
             };
         let mut n = raw.len();
@@ -314,10 +349,10 @@ fn read_record(d: &TestDescription) -> Result<Record> {
             _ => None,
         })
         .collect();
-    if files.len() == 9 {
-        read_files(d, &files)
-    } else {
-        read_uniform(d)
+    match files.len() {
+        0 => read_uniform(d),
+        9 => read_files(d, &files),
+        _ => read_mixed(d),
     }
 }
 

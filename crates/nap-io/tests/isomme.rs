@@ -975,12 +975,51 @@ fn a_folder_holding_more_than_a_test_is_not_replaced() {
             "{extra}: temporary files left"
         );
     }
-    // An empty folder, and a test folder with a second .mme, are replaced.
+    // A laboratory's own test (no `Comments :nap ...` line in its .mme),
+    // the shipped series' T01 among them, is not replaced; nor is a
+    // Channel/ without a .mme, nor a nap test beside another .mme.
     let d = tempdir();
+    let raw = d.path().join("T01");
+    let series = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/series/T01");
+    fs::create_dir_all(raw.join("Channel")).unwrap();
+    for e in fs::read_dir(series.join("Channel")).unwrap().flatten() {
+        fs::copy(e.path(), raw.join("Channel").join(e.file_name())).unwrap();
+    }
+    fs::copy(series.join("T01.mme"), raw.join("T01.mme")).unwrap();
+    let before = tree(&raw);
+    let e = write_test(&raw, &test).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}: exists and holds the test T01.mme, which nap did not write (no `Comments :nap \
+             ...` line): the folder is not replaced (remove it yourself, or choose another)",
+            raw.display()
+        )
+    );
+    assert_eq!(tree(&raw), before);
+    fs::remove_file(raw.join("T01.mme")).unwrap();
+    let e = write_test(&raw, &test).unwrap_err().to_string();
+    assert!(
+        e.contains("holds Channel/ without a .mme, which nap did not write"),
+        "{e}"
+    );
+    let ours = d.path().join("ours");
+    write_test(&ours, &test).unwrap();
+    fs::write(ours.join("OLD.mme"), "Comments :someone else\n").unwrap();
+    let e = write_test(&ours, &test).unwrap_err().to_string();
+    assert!(
+        e.contains("holds the test OLD.mme, which nap did not write"),
+        "{e}"
+    );
+    // An empty folder, and a test nap wrote (two of them), are replaced.
     let empty = d.path().join("empty");
     fs::create_dir(&empty).unwrap();
     write_test(&empty, &test).unwrap();
-    fs::write(empty.join("OLD.mme"), "x").unwrap();
+    fs::write(
+        empty.join("OLD.mme"),
+        "Comments  :nap napfld 0.1.0: earlier\n",
+    )
+    .unwrap();
     write_test(&empty, &test).unwrap();
     assert!(!empty.join("OLD.mme").exists());
     assert_eq!(

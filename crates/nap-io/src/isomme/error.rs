@@ -386,4 +386,15 @@ pub enum TestError {
         /// The first such entry, relative to the folder.
         entry: String,
     },
+    /// An existing ISO-MME test folder that nap did not write (its `.mme`
+    /// has no `Comments :nap ...` line): a laboratory's raw test is not
+    /// the writer's to replace.
+    #[error(
+        "exists and holds {what}, which nap did not write (no `Comments :nap ...` line): the \
+         folder is not replaced (remove it yourself, or choose another)"
+    )]
+    NotWrittenByNap {
+        /// The test's `.mme`, or what stands without one.
+        what: String,
+    },
 }

@@ -28,7 +28,7 @@ use super::header::{write_line, Header};
 use super::units::IsoUnit;
 use crate::numbers::{fmt_f64, write_f64};
 use std::fs;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The ISO-MME data format edition nap writes (ISO/TS 13499 RED A 1.6).
@@ -217,46 +217,87 @@ fn parent_of(p: &Path) -> PathBuf {
     }
 }
 
-/// The first entry of an existing folder that a test folder written here
-/// would not hold: anything but `*.mme` files and a `Channel/` folder of
-/// files. `None`: the folder is an ISO-MME test (or empty), and replacing
-/// it loses nothing but an earlier test.
-fn foreign_entry(dir: &Path) -> io::Result<Option<String>> {
-    let mut names: Vec<(String, fs::FileType)> = Vec::new();
+/// Largest `.mme` read to look for nap's mark.
+const MAX_MME_BYTES: u64 = 1 << 20;
+
+/// Whether an `.mme`'s text carries nap's mark: a `Comments` line whose
+/// value begins `nap ` or `nap:`, the provenance nap's writers give it
+/// (`nap napfld 0.1.0: corrected with ...`).
+fn written_by_nap(text: &str) -> bool {
+    text.lines().any(|l| {
+        l.split_once(':').is_some_and(|(k, v)| {
+            let v = v.trim_start();
+            k.trim() == "Comments" && (v.starts_with("nap ") || v.starts_with("nap:"))
+        })
+    })
+}
+
+/// The entries of `dir`, sorted by name, with their kinds.
+fn entries(dir: &Path) -> io::Result<Vec<(String, fs::FileType)>> {
+    let mut v = Vec::new();
     for e in fs::read_dir(dir)? {
         let e = e?;
-        names.push((e.file_name().to_string_lossy().into_owned(), e.file_type()?));
+        v.push((e.file_name().to_string_lossy().into_owned(), e.file_type()?));
     }
-    names.sort_by(|a, b| a.0.cmp(&b.0));
-    for (name, kind) in names {
-        let is_mme = Path::new(&name)
+    v.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(v)
+}
+
+/// Why an existing folder may not be replaced by a test written there:
+/// it holds anything but `*.mme` files and a `Channel/` folder of files
+/// ([`TestError::NotATestFolder`]), or a test nap did not write
+/// ([`TestError::NotWrittenByNap`]). `None`: it is empty, or an earlier
+/// test of nap's.
+fn why_kept(dir: &Path) -> io::Result<Option<TestError>> {
+    let all = entries(dir)?;
+    let mut mmes = Vec::new();
+    for (name, kind) in &all {
+        let is_mme = Path::new(name)
             .extension()
             .is_some_and(|x| x.eq_ignore_ascii_case("mme"));
         if kind.is_file() && is_mme {
-            continue;
-        }
-        if kind.is_dir() && name == "Channel" {
-            let mut inner: Vec<(String, fs::FileType)> = Vec::new();
-            for e in fs::read_dir(dir.join(&name))? {
-                let e = e?;
-                inner.push((e.file_name().to_string_lossy().into_owned(), e.file_type()?));
+            mmes.push(name.clone());
+        } else if kind.is_dir() && name == "Channel" {
+            if let Some((n, _)) = entries(&dir.join(name))?
+                .into_iter()
+                .find(|(_, k)| !k.is_file())
+            {
+                return Ok(Some(TestError::NotATestFolder {
+                    entry: format!("Channel/{n}"),
+                }));
             }
-            inner.sort_by(|a, b| a.0.cmp(&b.0));
-            if let Some((n, _)) = inner.into_iter().find(|(_, k)| !k.is_file()) {
-                return Ok(Some(format!("Channel/{n}")));
-            }
-            continue;
+        } else {
+            return Ok(Some(TestError::NotATestFolder {
+                entry: name.clone(),
+            }));
         }
-        return Ok(Some(name));
+    }
+    if !all.is_empty() && mmes.is_empty() {
+        return Ok(Some(TestError::NotWrittenByNap {
+            what: "Channel/ without a .mme".into(),
+        }));
+    }
+    for m in mmes {
+        let mut text = Vec::new();
+        fs::File::open(dir.join(&m))?
+            .take(MAX_MME_BYTES)
+            .read_to_end(&mut text)?;
+        if !written_by_nap(&String::from_utf8_lossy(&text)) {
+            return Ok(Some(TestError::NotWrittenByNap {
+                what: format!("the test {m}"),
+            }));
+        }
     }
     Ok(None)
 }
 
 /// Writes `test` as a folder at `dir` (which becomes the test folder,
 /// holding `<name>.mme` and `Channel/`), replacing an existing folder there
-/// only once the new one is complete, and only when that folder holds an
-/// ISO-MME test and nothing else (`*.mme`, `Channel/` of files; else
-/// [`TestError::NotATestFolder`], and nothing is written).
+/// only once the new one is complete, and only when that folder is empty or
+/// holds a test nap wrote and nothing else (`*.mme` with nap's `Comments
+/// :nap ...` line, `Channel/` of files; else [`TestError::NotATestFolder`]
+/// or [`TestError::NotWrittenByNap`], and nothing is written): a
+/// laboratory's own test, or a folder of other files, is never removed.
 pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
     let target = dir.display().to_string();
     check(test, &target)?;
@@ -267,8 +308,8 @@ pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
         ));
     }
     if dir.is_dir() {
-        if let Some(entry) = foreign_entry(dir).map_err(|e| IsoError::io(&target, e))? {
-            return Err(IsoError::test(&target, TestError::NotATestFolder { entry }));
+        if let Some(why) = why_kept(dir).map_err(|e| IsoError::io(&target, e))? {
+            return Err(IsoError::test(&target, why));
         }
     }
     let io = |e: io::Error| IsoError::io(&target, e);

@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use nap::cli::{cfc_error, main_with, parse_cfc, parse_step, parse_window, EndsArg, StandardArg};
 use nap_io::cfc::{filter_file, CfcOptions};
-use nap_io::output::{create_output, display_name, read_input};
+use nap_io::output::{create_output, display_name, read_input, RunFiles};
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -82,6 +82,10 @@ struct Args {
 }
 
 fn run(args: Args) -> Result<()> {
+    RunFiles::new()
+        .input(&args.file)
+        .output(args.output.as_deref())
+        .check()?;
     let name = display_name(&args.file, true);
     let bytes = read_input(&args.file).with_context(|| format!("cannot read {name}"))?;
     let opts = CfcOptions {

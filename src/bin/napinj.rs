@@ -7,7 +7,7 @@ use clap::Parser;
 use nap::cli::{main_with, parse_frame, BricSetArg};
 use nap_core::criteria::{Frame, SummaryOptions};
 use nap_io::kinematics::read_kinematics_path;
-use nap_io::output::{create_output, display_name};
+use nap_io::output::{create_output, display_name, RunFiles};
 use nap_io::summary::{write_csv, write_json};
 use std::process::ExitCode;
 
@@ -77,6 +77,10 @@ fn run(args: Args) -> Result<()> {
     if args.files.iter().filter(|f| *f == "-").count() > 1 {
         bail!("stdin (-) can be read only once");
     }
+    RunFiles::new()
+        .inputs(&args.files)
+        .output(args.output.as_deref())
+        .check()?;
     let options = SummaryOptions {
         frame: args.frame.unwrap_or_default(),
         bric_set: args.bric_set.into(),

@@ -266,6 +266,36 @@ fn every_tool_refuses_to_write_over_any_of_its_inputs() {
             "cal/test1a-plus.csv",
             "cal/test1a-plus.csv",
         ),
+        (
+            "napcfc",
+            vec!["--cfc", "60", "lab.csv", "-o", "lab.csv"],
+            "lab.csv",
+            "lab.csv",
+        ),
+        (
+            "napcfc",
+            vec!["--cfc", "60", "--dt", "0.001", "q.txt", "-o", "./q.txt"],
+            "./q.txt",
+            "q.txt",
+        ),
+        (
+            "napcfc",
+            vec!["--cfc", "60", "f.uds", "-o", "f.uds"],
+            "f.uds",
+            "f.uds",
+        ),
+        (
+            "napinj",
+            vec!["lab.csv", "-o", "lab.csv"],
+            "lab.csv",
+            "lab.csv",
+        ),
+        (
+            "napinj",
+            vec!["exp.dat", "lab.csv", "--json", "-o", "lab.csv"],
+            "lab.csv",
+            "lab.csv",
+        ),
     ];
     let before = snapshot(dir.path());
     for (tool, args, output, input) in cases {
@@ -290,6 +320,22 @@ fn stdin_and_stdout_are_compared_by_the_files_they_are() {
     let before = snapshot(dir.path());
     let r = dir.sh("napfld --coef c.coef --input lab.csv >> lab.csv");
     refused(&r, "napfld", &[&same("<stdout>", "lab.csv")], &dir, &before);
+    let r = dir.sh("napcfc --cfc 60 - -o lab.csv < lab.csv");
+    refused(
+        &r,
+        "napcfc",
+        &[&same("lab.csv", "<stdin>")],
+        &dir,
+        &snapshot_with_testdata(&dir, &before),
+    );
+    let r = dir.sh("napinj lab.csv >> lab.csv");
+    refused(
+        &r,
+        "napinj",
+        &[&same("<stdout>", "lab.csv")],
+        &dir,
+        &snapshot_with_testdata(&dir, &before),
+    );
 }
 
 /// `before` plus the `testdata` link that `Dir::sh` adds.

@@ -654,6 +654,25 @@ fn a_conflict_between_tests_or_with_the_summary_refuses_the_batch_and_writes_not
 }
 
 #[test]
+fn two_tests_of_one_name_are_refused() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    variant(&dir, "x", |t| t.replace("out/T01", "out/x"));
+    let x = dir
+        .read("series/x.toml")
+        .replace("name = \"x\"", "name = \"T02\"");
+    dir.write("series/x.toml", x);
+    let r = naprun(dir.path(), &["-q", SERIES[1], "series/x.toml"]);
+    assert_eq!(r.code, 1);
+    assert_eq!(
+        r.stderr,
+        "naprun: series/T02.toml and series/x.toml both name their test T02: the summary's rows \
+         are told apart by name (give each test its own `name`); nothing was run\n"
+    );
+    assert!(!dir.join("series/out").exists());
+}
+
+#[test]
 fn a_description_given_twice_is_refused() {
     let dir = Dir::new();
     series_copy(dir.path());

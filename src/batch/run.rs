@@ -300,6 +300,23 @@ fn check_files(mut plan: Vec<Plan>, paths: &[PathBuf], opts: &BatchOptions) -> R
     if let Some(msg) = batch_conflict(&tests, &failed, &extra, &names) {
         bail!(msg);
     }
+    // The summary's rows (and --resume, and the page) tell tests apart by
+    // their names.
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    for (i, d, _) in &plan {
+        if let Ok(d) = d {
+            if let Some(&j) = seen.get(d.name.as_str()) {
+                bail!(
+                    "{} and {} both name their test {}: the summary's rows are told apart by \
+                     name (give each test its own `name`); nothing was run",
+                    names[j],
+                    names[*i],
+                    d.name
+                );
+            }
+            seen.insert(&d.name, *i);
+        }
+    }
     Ok(plan)
 }
 

@@ -503,8 +503,7 @@ fn draw_overlay(fig: &Figure) -> Result<Svg, FigureError> {
 }
 
 /// The row of `rows` for the record `record` by name only (see
-/// [`summary_for`]), as a series needs: there a lone row may be another
-/// record's.
+/// [`summary_for`]), as a series needs.
 fn summary_named<'s>(
     rows: &'s [Summary],
     summary: &str,
@@ -542,15 +541,20 @@ fn no_row(rows: &[Summary], summary: &str, record: &str) -> FigureError {
 
 /// The row of `rows` (read from `summary`) for the record `record` (a
 /// display name): the row whose `record` is that name, or its file name, or
-/// its file name without the extension; a summary of one row is that
-/// record's whatever its name.
+/// its file name without the extension. A summary of one row whose record
+/// is `<stdin>`, or a record read from stdin, cannot be told by name: the
+/// lone row is taken then; any other lone row of another name is refused
+/// (it is another test's: its HIC window would be drawn on this one).
 pub fn summary_for<'s>(
     rows: &'s [Summary],
     summary: &str,
     record: &str,
 ) -> Result<&'s Summary, FigureError> {
+    const STDIN: &str = "<stdin>";
     if let [only] = rows {
-        return Ok(only);
+        if only.record == STDIN || record == STDIN {
+            return Ok(only);
+        }
     }
     find_by_name(rows, record).ok_or_else(|| no_row(rows, summary, record))
 }
@@ -626,9 +630,21 @@ mod tests {
                 .to_string(),
             "s.csv: no row for the record c.csv; its records: a.csv, b"
         );
-        // One row: that record's; but not in a series, where names decide.
+        // One row of another name: another test's, refused; one row read
+        // from stdin, or a record read from stdin: taken.
         assert_eq!(
-            summary_for(&rows[..1], "s.csv", "c.csv").unwrap().record,
+            summary_for(&rows[..1], "s.csv", "c.csv")
+                .unwrap_err()
+                .to_string(),
+            "s.csv: no row for the record c.csv; its records: a.csv"
+        );
+        let piped = vec![row("<stdin>")];
+        assert_eq!(
+            summary_for(&piped, "s.csv", "c.csv").unwrap().record,
+            "<stdin>"
+        );
+        assert_eq!(
+            summary_for(&rows[..1], "s.csv", "<stdin>").unwrap().record,
             "a.csv"
         );
         assert!(summary_named(&rows[..1], "s.csv", "c.csv").is_err());

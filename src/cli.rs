@@ -453,8 +453,9 @@ pub struct ProcessFlags {
     /// samples)), steady, zero
     #[arg(long = "cfc-ends", value_enum, ignore_case = true, default_value_t = EndsArg::Reflect)]
     pub cfc_ends: EndsArg,
-    /// Subtract each channel's mean over the pre-event window T0..T1 (s)
-    /// before filtering and combining (the samples up to T1 are held)
+    /// Subtract each channel's mean over the pre-event window T0..T1 (s),
+    /// which must lie inside the record, before filtering and combining
+    /// (the samples up to T1 are held)
     #[arg(long, value_name = "T0,T1", value_parser = parse_window, allow_hyphen_values = true)]
     pub zero: Option<(f64, f64)>,
 }

@@ -1657,11 +1657,24 @@ fn zero_offset_and_cfc_filter_each_raw_channel() {
         "nap9: --a0x: a0x.txt: a sample rate of 1000 Hz is too low for CFC 1000: SAE J211-1 asks \
          for at least 10000 Hz (10 x CFC)\n"
     );
+    // A window reaching outside the record (0 .. 0.1999 s) is refused, as
+    // napcfc and naprun refuse it: its mean would be over part of it.
     let e = nap9_error(d, &["--arms", "1.5", "--dt", "0.0001", "--zero", "1,2"]);
-    assert!(
-        e.starts_with("nap9: --a0x: a0x.txt: no sample lies in the zero-offset window 1 .. 2"),
-        "{e}"
+    assert_eq!(
+        e,
+        "nap9: --a0x: a0x.txt: the zero-offset window 1 .. 2 s ends after the record's last \
+         sample, at 0.1999 s\n"
     );
+    for cfc in [&[][..], &["--cfc", "60"][..]] {
+        let mut args = vec!["--arms", "1.5", "--dt", "0.0001", "--zero", "-0.5,0.001"];
+        args.extend(cfc);
+        assert_eq!(
+            nap9_error(d, &args),
+            "nap9: --a0x: a0x.txt: the zero-offset window -0.5 .. 0.001 s starts before the \
+             record's first sample, at 0 s\n",
+            "{cfc:?}"
+        );
+    }
 }
 
 /// Files of other tools given as a channel say what they are and which

@@ -242,6 +242,24 @@ pub enum FilterError {
         /// End asked for.
         t1: f64,
     },
+    /// A zero-offset window that starts before the record's first sample
+    /// or ends after its last (with [`WINDOW_SLACK`] of a step): the mean
+    /// would be over part of the window only.
+    #[error(
+        "the zero-offset window {t0} .. {t1} s {} the record's {} sample, at {at} s",
+        if *starts { "starts before" } else { "ends after" },
+        if *starts { "first" } else { "last" }
+    )]
+    WindowOutside {
+        /// Start asked for.
+        t0: f64,
+        /// End asked for.
+        t1: f64,
+        /// Whether it starts too early (else it ends too late).
+        starts: bool,
+        /// The record's first (or last) time.
+        at: f64,
+    },
     /// No sample lies in the zero-offset window.
     #[error("no sample lies in the zero-offset window {t0} .. {t1} (the record spans {first} .. {last})")]
     EmptyWindow {
@@ -516,7 +534,9 @@ impl CfcFilter {
 }
 
 /// The mean of `values` over the samples whose time lies in `[t0, t1]` (with
-/// [`WINDOW_SLACK`] of a step at either end).
+/// [`WINDOW_SLACK`] of a step at either end). The window must lie inside
+/// `times` ([`FilterError::WindowOutside`]): a caller streaming a record
+/// passes the samples up to one beyond `t1`, or the whole record.
 pub fn window_mean(times: &[f64], values: &[f64], t0: f64, t1: f64) -> Result<f64, FilterError> {
     if times.len() != values.len() {
         return Err(FilterError::LengthMismatch {
@@ -536,6 +556,17 @@ pub fn window_mean(times: &[f64], values: &[f64], t0: f64, t1: f64) -> Result<f6
         _ => 0.0,
     };
     let slack = WINDOW_SLACK * step;
+    if let (Some(&first), Some(&last)) = (times.first(), times.last()) {
+        if t0 < first - slack || t1 > last + slack {
+            let starts = t0 < first - slack;
+            return Err(FilterError::WindowOutside {
+                t0,
+                t1,
+                starts,
+                at: if starts { first } else { last },
+            });
+        }
+    }
     let (mut sum, mut count) = (0.0, 0usize);
     for (&t, &v) in times.iter().zip(values) {
         if t >= t0 - slack && t <= t1 + slack {
@@ -963,8 +994,23 @@ mod tests {
         assert!((mean - expected).abs() < 1e-14);
         let after: f64 = v[..=100].iter().sum::<f64>() / 101.0;
         assert!(after.abs() < 1e-14);
+        // Outside the record (0 .. 1999 x 1e-4 s) at either end, by more
+        // than the slack: refused; within the slack: taken.
+        assert_eq!(
+            window_mean(&t, &v, 0.5, 0.6).unwrap_err().to_string(),
+            format!(
+                "the zero-offset window 0.5 .. 0.6 s ends after the record's last sample, at {} s",
+                1999.0 * 1e-4
+            )
+        );
+        assert_eq!(
+            window_mean(&t, &v, -0.5, 0.0).unwrap_err().to_string(),
+            "the zero-offset window -0.5 .. 0 s starts before the record's first sample, at 0 s"
+        );
+        assert!(window_mean(&t, &v, -1e-11, 0.01).is_ok());
+        // Inside, between two samples.
         assert!(matches!(
-            window_mean(&t, &v, 0.5, 0.6),
+            window_mean(&t, &v, 0.00003, 0.00006),
             Err(FilterError::EmptyWindow { .. })
         ));
         assert!(matches!(

@@ -763,3 +763,38 @@ fn channel_files_mixed_with_iso_mme_codes_give_the_tests_own_numbers() {
     );
     assert!(!dir.join("series/out/m2.csv").exists());
 }
+
+#[test]
+fn a_test_refused_at_its_last_step_leaves_no_output_and_the_others_rows_stand() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    // P's point is so far out that a criterion overflows: its summary row
+    // cannot be written.
+    variant(&dir, "P", |t| {
+        t.replace("out/T01", "out/P") + "\n[point]\nat = [1e300, 0, 0]\nunit = \"mm\"\n"
+    });
+    let r = naprun(dir.path(), &["-q", SERIES[1], "series/P.toml", SERIES[2]]);
+    assert_eq!(r.code, 1);
+    assert_eq!(
+        r.stderr,
+        "naprun: series/P.toml: its summary row: cannot write the summary of record \"P\": \
+         a_peak_g is inf\nnaprun: 1 of 3 tests failed\n"
+    );
+    let records: Vec<&str> = r.out().lines().skip(1).map(|l| &l[..3]).collect();
+    assert_eq!(records, ["T02", "T03"]);
+    assert!(!dir.join("series/out/P.csv").exists() && !dir.join("series/out/P").exists());
+    // T01's ISO-MME folder is refused (it holds a Photo/): its csv, which
+    // would be written first, is not written either.
+    fs::create_dir_all(dir.join("series/out/T01/Photo")).unwrap();
+    let r = naprun(dir.path(), &["-q", SERIES[0]]);
+    assert_eq!(r.code, 1);
+    assert!(
+        r.stderr.starts_with(
+            "naprun: series/T01.toml: series/out/T01: exists and holds Photo, which is not part \
+             of an ISO-MME test"
+        ),
+        "{}",
+        r.stderr
+    );
+    assert!(!dir.join("series/out/T01.csv").exists());
+}

@@ -239,9 +239,25 @@ pub fn up_to_date(path: &Path, d: &TestDescription) -> bool {
     out > inp
 }
 
+/// A failed test's message: its description, then the error (which names
+/// the description itself when it is about the description's text).
+fn failure(path: &Path, e: &anyhow::Error) -> String {
+    let name = path.display().to_string();
+    let msg = format!("{e:#}");
+    if msg.starts_with(&format!("{name}:")) {
+        msg
+    } else {
+        format!("{name}: {msg}")
+    }
+}
+
 /// One test: run, written, its summary row and (with `html`) its page.
 fn one(d: &TestDescription, html: bool) -> Result<(Summary, Option<TestSection>)> {
     let c = process(d)?;
+    // A row the summary cannot hold (a criterion that overflowed) fails
+    // the test here, before its outputs are written, not the summary of
+    // every test at the end.
+    row_line(&c.summary).context("its summary row")?;
     write_outputs(d, &c)?;
     let page = if html { Some(page_of(&c)?) } else { None };
     Ok((c.summary, page))
@@ -380,7 +396,7 @@ pub fn run_batch(
                                 page = Some(p);
                                 Status::Skipped(row)
                             }
-                            Err(e) => Status::Failed(format!("{}: {e:#}", path.display())),
+                            Err(e) => Status::Failed(failure(&path, &e)),
                         }
                     }
                     (Ok(_), Some(row)) => Status::Skipped(row),
@@ -393,7 +409,7 @@ pub fn run_batch(
                             page = p;
                             Status::Ran(s)
                         }
-                        Err(e) => Status::Failed(format!("{}: {e:#}", path.display())),
+                        Err(e) => Status::Failed(failure(&path, &e)),
                     },
                 };
                 let o = Outcome { path, status };

@@ -16,8 +16,8 @@ use nap_core::{
 use nap_io::channels::{read_channel_path, read_ref, time_base, Channel, ReadOptions, Timing};
 use nap_io::description::{Calibration, ChannelRef, OutputCfc, Processing, TestDescription};
 use nap_io::isomme::{
-    mme_for_output, write_test, CodeMap, Header, IsoTest, IsoUnit, OutChannel, OutTest,
-    OUTPUT_NAMES,
+    check_target, mme_for_output, write_test, CodeMap, Header, IsoTest, IsoUnit, OutChannel,
+    OutTest, OUTPUT_NAMES,
 };
 use nap_io::numbers::fmt_f64;
 use nap_io::output::create_output;
@@ -598,17 +598,40 @@ pub fn iso_channels(d: &TestDescription, c: &Corrected) -> Result<Vec<OutChannel
 
 /// Writes the outputs the description asks for.
 pub fn write_outputs(d: &TestDescription, c: &Corrected) -> Result<()> {
+    // What either writer would refuse is found before either writes, so
+    // that a refused test leaves no output.
+    if let Some((i, j)) = c
+        .rows
+        .iter()
+        .enumerate()
+        .find_map(|(i, r)| r.iter().position(|v| !v.is_finite()).map(|j| (i, j)))
+    {
+        bail!(
+            "{}: the corrected trace's {} at sample {i} (t = {} s) is {}: not written",
+            d.file,
+            nap_io::trace::TRACE_NAMES[j],
+            fmt_f64(c.rows[i][0]),
+            c.rows[i][j]
+        );
+    }
+    let iso = match &d.outputs.isomme {
+        Some(p) => {
+            let test = OutTest {
+                name: d.name.clone(),
+                mme: mme_for_output(c.input_mme.as_ref(), &d.name, &provenance(d)),
+                instrumentation: c.instrumentation.clone(),
+                channels: iso_channels(d, c)?,
+            };
+            check_target(p, &test)?;
+            Some((p, test))
+        }
+        None => None,
+    };
     if let Some(p) = &d.outputs.csv {
         write_trace_csv(p, &c.rows)?;
     }
-    if let Some(p) = &d.outputs.isomme {
+    if let Some((p, test)) = iso {
         make_parent(p)?;
-        let test = OutTest {
-            name: d.name.clone(),
-            mme: mme_for_output(c.input_mme.as_ref(), &d.name, &provenance(d)),
-            instrumentation: c.instrumentation.clone(),
-            channels: iso_channels(d, c)?,
-        };
         write_test(p, &test)?;
     }
     Ok(())

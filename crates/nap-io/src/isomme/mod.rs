@@ -48,6 +48,6 @@ pub use read::{
 pub use text::{decode, TextEncoding};
 pub use units::{IsoUnit, Quantity};
 pub use write::{
-    mme_for_output, write_channel, write_chn, write_test, write_test_folder, write_test_zip,
-    OutChannel, OutTest, EDITION,
+    check_target, mme_for_output, write_channel, write_chn, write_test, write_test_folder,
+    write_test_zip, OutChannel, OutTest, EDITION,
 };

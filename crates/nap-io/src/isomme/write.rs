@@ -27,6 +27,7 @@ use super::error::{IsoError, TestError};
 use super::header::{write_line, Header};
 use super::units::IsoUnit;
 use crate::numbers::{fmt_f64, write_f64};
+use crate::output::temporaries::register;
 use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -291,14 +292,26 @@ fn why_kept(dir: &Path) -> io::Result<Option<TestError>> {
     Ok(None)
 }
 
-/// Writes `test` as a folder at `dir` (which becomes the test folder,
-/// holding `<name>.mme` and `Channel/`), replacing an existing folder there
-/// only once the new one is complete, and only when that folder is empty or
-/// holds a test nap wrote and nothing else (`*.mme` with nap's `Comments
-/// :nap ...` line, `Channel/` of files; else [`TestError::NotATestFolder`]
-/// or [`TestError::NotWrittenByNap`], and nothing is written): a
-/// laboratory's own test, or a folder of other files, is never removed.
-pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
+/// Whether [`write_test`] writes `path` as a zip (its name ends `.zip`).
+fn is_zip(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("zip"))
+}
+
+/// What [`write_test`] would refuse before it writes anything: the test
+/// (its name, its channels' codes and values) and the target (a folder it
+/// may not replace, a file where a folder goes, a folder where a zip
+/// goes). A caller that writes other outputs with the test checks first,
+/// so that a refused test leaves none of them.
+pub fn check_target(path: &Path, test: &OutTest) -> Result<(), IsoError> {
+    if is_zip(path) {
+        check_zip_target(path, test)
+    } else {
+        check_folder_target(path, test)
+    }
+}
+
+fn check_folder_target(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
     let target = dir.display().to_string();
     check(test, &target)?;
     if dir.exists() && !dir.is_dir() {
@@ -312,6 +325,31 @@ pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
             return Err(IsoError::test(&target, why));
         }
     }
+    Ok(())
+}
+
+fn check_zip_target(path: &Path, test: &OutTest) -> Result<(), IsoError> {
+    let target = path.display().to_string();
+    check(test, &target)?;
+    if path.is_dir() {
+        return Err(IsoError::test(
+            &target,
+            TestError::Target("is a folder, not a file"),
+        ));
+    }
+    Ok(())
+}
+
+/// Writes `test` as a folder at `dir` (which becomes the test folder,
+/// holding `<name>.mme` and `Channel/`), replacing an existing folder there
+/// only once the new one is complete, and only when that folder is empty or
+/// holds a test nap wrote and nothing else (`*.mme` with nap's `Comments
+/// :nap ...` line, `Channel/` of files; else [`TestError::NotATestFolder`]
+/// or [`TestError::NotWrittenByNap`], and nothing is written): a
+/// laboratory's own test, or a folder of other files, is never removed.
+pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
+    let target = dir.display().to_string();
+    check_folder_target(dir, test)?;
     let io = |e: io::Error| IsoError::io(&target, e);
     let parent = parent_of(dir);
     let mut b = tempfile::Builder::new();
@@ -323,9 +361,14 @@ pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
         b.permissions(fs::Permissions::from_mode(0o777));
     }
     let tmp = b.tempdir_in(&parent).map_err(io)?;
+    // Each path of the folder being built is removed on a signal (the
+    // handler unlinks the files, then removes the folders).
+    let mut live = vec![register(tmp.path())];
+    live.push(register(&tmp.path().join("Channel")));
     fs::create_dir(tmp.path().join("Channel")).map_err(io)?;
     for (rel, m) in members(test) {
         let path = tmp.path().join(&rel);
+        live.push(register(&path));
         let mut w = BufWriter::new(fs::File::create(&path).map_err(io)?);
         write_member(&mut w, test, &m).map_err(io)?;
         w.flush().map_err(io)?;
@@ -356,6 +399,10 @@ pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
         fs::remove_dir_all(&built).ok();
         return Err(io(e));
     }
+    // In place: no longer temporary (the paths are the built folder's).
+    for mut r in live {
+        r.release();
+    }
     Ok(())
 }
 
@@ -364,13 +411,7 @@ pub fn write_test_folder(dir: &Path, test: &OutTest) -> Result<(), IsoError> {
 /// complete.
 pub fn write_test_zip(path: &Path, test: &OutTest) -> Result<(), IsoError> {
     let target = path.display().to_string();
-    check(test, &target)?;
-    if path.is_dir() {
-        return Err(IsoError::test(
-            &target,
-            TestError::Target("is a folder, not a file"),
-        ));
-    }
+    check_zip_target(path, test)?;
     let io = |e: io::Error| IsoError::io(&target, e);
     let zerr = |e: zip::result::ZipError| IsoError::Zip {
         name: target.clone(),
@@ -384,6 +425,7 @@ pub fn write_test_zip(path: &Path, test: &OutTest) -> Result<(), IsoError> {
         b.permissions(fs::Permissions::from_mode(0o666));
     }
     let tmp = b.tempfile_in(parent_of(path)).map_err(io)?;
+    let mut live = register(tmp.path());
     let mut z = zip::ZipWriter::new(tmp);
     let opts = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -397,16 +439,14 @@ pub fn write_test_zip(path: &Path, test: &OutTest) -> Result<(), IsoError> {
     }
     let tmp = z.finish().map_err(zerr)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
+    live.release();
     Ok(())
 }
 
 /// Writes `test` at `path`: a zip when `path` ends in `.zip`, else a
 /// folder.
 pub fn write_test(path: &Path, test: &OutTest) -> Result<(), IsoError> {
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("zip"))
-    {
+    if is_zip(path) {
         write_test_zip(path, test)
     } else {
         write_test_folder(path, test)

@@ -78,7 +78,10 @@ impl Table {
         }
     }
 
-    /// Unlinks every path in the table: atomic loads and `unlink` only.
+    /// Unlinks every path in the table, then removes those that are
+    /// folders (a folder being built is emptied first; its `Channel/`
+    /// before it): atomic loads, `unlink` and `rmdir` only (each fails
+    /// harmlessly on the other kind).
     fn unlink_all(&self) {
         for slot in &self.0 {
             let p = slot.load(Ordering::SeqCst);
@@ -88,6 +91,20 @@ impl Table {
                 #[cfg(unix)]
                 unsafe {
                     libc::unlink(p);
+                }
+            }
+        }
+        // Twice: slots are taken first-free, so a folder inside another
+        // may stand after it in the table.
+        for _ in 0..2 {
+            for slot in self.0.iter().rev() {
+                let p = slot.load(Ordering::SeqCst);
+                if !p.is_null() {
+                    // SAFETY: as above.
+                    #[cfg(unix)]
+                    unsafe {
+                        libc::rmdir(p);
+                    }
                 }
             }
         }

@@ -673,6 +673,18 @@ fn two_tests_of_one_name_are_refused() {
 }
 
 #[test]
+fn summary_dash_is_stdout() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    dir.write("-", "kept\n");
+    let r = naprun(dir.path(), &["-q", "--summary", "-", SERIES[0]]);
+    r.quiet_ok();
+    assert!(r.out().starts_with("record,hic15,"), "{}", r.out());
+    assert_eq!(r.out().lines().count(), 2);
+    assert_eq!(dir.read("-"), "kept\n", "a file named - was written");
+}
+
+#[test]
 fn a_description_given_twice_is_refused() {
     let dir = Dir::new();
     series_copy(dir.path());
@@ -797,4 +809,32 @@ fn a_test_refused_at_its_last_step_leaves_no_output_and_the_others_rows_stand() 
         r.stderr
     );
     assert!(!dir.join("series/out/T01.csv").exists());
+}
+
+#[test]
+fn the_output_mme_carries_the_inputs_lines_the_comment_and_the_provenance() {
+    let dir = Dir::new();
+    series_copy(dir.path());
+    // A comment of two lines, one with a tab.
+    let t01 = dir.read("series/T01.toml");
+    let (before, _) = t01.split_once("comment = ").unwrap();
+    let (_, after) = t01.split_once("[channels]").unwrap();
+    dir.write(
+        "series/T01.toml",
+        format!("{before}comment = \"first line\\n\\tsecond\"\n\n[channels]{after}"),
+    );
+    naprun(dir.path(), &["-q", SERIES[0]]).quiet_ok();
+    let input = dir.read("series/T01/T01.mme");
+    let output = dir.read("series/out/T01/T01.mme");
+    // The input's lines, unchanged and in order, come first.
+    assert!(output.starts_with(&input), "{output}");
+    let added: Vec<&str> = output[input.len()..].lines().collect();
+    assert_eq!(added.len(), 3, "{added:?}");
+    assert_eq!(added[0], "Comments                    :first line");
+    assert_eq!(added[1], "Comments                    :second");
+    assert!(
+        added[2].starts_with("Comments                    :nap naprun "),
+        "{}",
+        added[2]
+    );
 }

@@ -484,6 +484,23 @@ pub fn write_trace_csv(path: &Path, rows: &[[f64; 16]]) -> Result<()> {
     Ok(())
 }
 
+/// The output test's `.mme`: the input's lines (or nap's three), the
+/// description's `comment` (a `Comments` line for each of its lines,
+/// control characters as blanks), then nap's provenance.
+fn output_mme(d: &TestDescription, c: &Corrected) -> Header {
+    let mut mme = c.input_mme.clone();
+    if let Some(text) = &d.comment {
+        for line in text.lines().filter(|l| !l.trim().is_empty()) {
+            let clean: String = line
+                .chars()
+                .map(|ch| if ch.is_control() { ' ' } else { ch })
+                .collect();
+            mme = Some(mme_for_output(mme.as_ref(), &d.name, clean.trim()));
+        }
+    }
+    mme_for_output(mme.as_ref(), &d.name, &provenance(d))
+}
+
 /// What the output `.mme`'s added `Comments` line says.
 fn provenance(d: &TestDescription) -> String {
     // Paths as the description gives them, not where this run stood.
@@ -618,7 +635,7 @@ pub fn write_outputs(d: &TestDescription, c: &Corrected) -> Result<()> {
         Some(p) => {
             let test = OutTest {
                 name: d.name.clone(),
-                mme: mme_for_output(c.input_mme.as_ref(), &d.name, &provenance(d)),
+                mme: output_mme(d, c),
                 instrumentation: c.instrumentation.clone(),
                 channels: iso_channels(d, c)?,
             };

@@ -52,7 +52,8 @@ struct Args {
     /// No progress bar.
     #[arg(short, long)]
     quiet: bool,
-    /// The summary table (CSV) [default: stdout, once every test has ended].
+    /// The summary table (CSV) [default, and `-`: stdout, once every test
+    /// has ended].
     #[arg(long, value_name = "OUT.csv")]
     summary: Option<PathBuf>,
     /// Skip tests whose outputs are newer than their description and inputs.
@@ -68,7 +69,11 @@ struct Args {
     descriptions: Vec<PathBuf>,
 }
 
-fn run(args: Args) -> Result<()> {
+fn run(mut args: Args) -> Result<()> {
+    // `--summary -` is stdout, as every tool's `-` is.
+    if args.summary.as_deref() == Some(std::path::Path::new("-")) {
+        args.summary = None;
+    }
     let names: Vec<String> = args
         .descriptions
         .iter()

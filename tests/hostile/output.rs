@@ -1020,3 +1020,20 @@ fn no_tool_aborts_under_a_memory_limit() {
         assert_eq!(snapshot(dir.path()), before, "{tool} left files");
     }
 }
+
+#[test]
+fn a_write_past_the_file_size_limit_leaves_no_temporary_file() {
+    let dir = fixtures();
+    let before = snapshot(dir.path());
+    // 8 blocks of 1 KiB: the corrected trace of Test 6 is longer.
+    let r = dir.sh(
+        "ulimit -f 8; napfld --coef c.coef --wdot-x halfsine:2000,0.1 --dt 1e-5 --end 0.1 -o big.csv",
+    );
+    // Killed by SIGXFSZ (the shell's 128 + 25), its temporary removed.
+    assert_eq!(r.code, 128 + 25, "{}", r.stderr);
+    assert_eq!(
+        snapshot(dir.path()),
+        snapshot_with_testdata(&dir, &before),
+        "a file was left"
+    );
+}

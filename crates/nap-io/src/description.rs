@@ -64,6 +64,10 @@ use toml::Spanned;
 /// The description format this reader knows (`version = 1`, optional).
 pub const FORMAT_VERSION: i64 = 1;
 
+/// Longest test name (bytes): it names the output ISO-MME test's files
+/// (`NAME.mme`, `NAME.001`), and a file name has at most 255.
+pub const MAX_NAME_BYTES: usize = 100;
+
 /// The BrIC critical sets and the CFC design standard are nap-core's own
 /// (`nap_core::criteria::BricSet`, `nap_core::filter::Standard`, re-exported
 /// under the name this module gave it), so that a description's names are
@@ -654,12 +658,21 @@ pub fn read_description(
     let test_name = match &raw.name {
         Some(n) => {
             let s = n.get_ref();
-            if s.is_empty() || s == "." || s == ".." || s.contains(['/', '\\', ':', '\0']) {
+            if s.is_empty()
+                || s == "."
+                || s == ".."
+                || s.contains(['/', '\\', ':'])
+                || s.chars().any(char::is_control)
+                || s.trim() != s
+                || s.len() > MAX_NAME_BYTES
+            {
                 return Err(cx.err(
                     n.span(),
                     bad(
                         "name",
-                        "a plain test name (it names the output ISO-MME test: no `/`, `\\` or `:`)",
+                        "a plain test name (it names the output ISO-MME test and the summary's \
+                         row: no `/`, `\\` or `:`, no control characters, no blanks at either \
+                         end, at most 100 bytes)",
                         s,
                     ),
                 ));
@@ -914,6 +927,20 @@ impl Cx<'_> {
             kinds.push((kind_of(&r), span));
             refs.push(r);
         }
+        // One channel for two accelerometers is a slip that no later check
+        // finds: the outputs would be wrong, not refused.
+        for (i, r) in refs.iter().enumerate() {
+            if let Some(j) = refs[..i].iter().position(|q| q == r) {
+                return Err(self.err(
+                    kinds[i].1.clone(),
+                    DescriptionErrorKind::Toml(format!(
+                        "channels.{} names the same channel as channels.{}: each of the nine \
+                         accelerometers is a channel of its own",
+                        RAW_NAMES[i], RAW_NAMES[j]
+                    )),
+                ));
+            }
+        }
         // Nine entries went in, so nine come out; the error cannot happen.
         let refs: [ChannelRef; 9] = refs.try_into().map_err(|_| {
             self.err(
@@ -1092,6 +1119,16 @@ impl Cx<'_> {
                         bad_number("channels.dt", "a finite sample interval > 0 (s)", v),
                     ));
                 }
+                if kinds
+                    .iter()
+                    .all(|(k, _)| matches!(k, Kind::SelfDescribed { .. }))
+                {
+                    return Err(unused(
+                        "channels.dt",
+                        d.span(),
+                        "every channel states its own time base (ISO-MME, UDS-1992)",
+                    ));
+                }
                 Some(v)
             }
             None => {
@@ -1226,6 +1263,34 @@ impl Cx<'_> {
     /// colon; then `FILE:NAME` at the colon whose left part is an existing
     /// file).
     fn spec(
+        &self,
+        key: &str,
+        s: &str,
+        span: std::ops::Range<usize>,
+    ) -> Result<ChannelRef, DescriptionError> {
+        let r = self.parse_spec(key, s, span.clone())?;
+        // A FIFO or a device would block the reading of the description
+        // (its first bytes tell an ASCII file from a UDS one) or never end.
+        let file = match &r {
+            ChannelRef::File(p) | ChannelRef::Column { file: p, .. } => Some(p),
+            ChannelRef::IsoMme { .. } => None,
+        };
+        if let Some(p) = file {
+            if !std::fs::metadata(p).is_ok_and(|m| m.is_file()) {
+                return Err(self.err(
+                    span,
+                    bad(
+                        key,
+                        "a channel spec naming a regular file (not a folder, a FIFO or a device)",
+                        s,
+                    ),
+                ));
+            }
+        }
+        Ok(r)
+    }
+
+    fn parse_spec(
         &self,
         key: &str,
         s: &str,

@@ -37,6 +37,12 @@ fn fixture() -> tempfile::TempDir {
     }
     fs::write(p.join("raw/a0x.uds"), "UDS-1992    and the rest").unwrap();
     fs::write(p.join("log.csv"), "t,a0x,a0y\n0,1,2\n").unwrap();
+    // A FIFO: reading it would wait for a writer that never comes.
+    let made = std::process::Command::new("mkfifo")
+        .arg(p.join("raw/fifo"))
+        .status()
+        .unwrap();
+    assert!(made.success());
     d
 }
 
@@ -270,8 +276,9 @@ fn other_forms_read_too() {
     // (which carries its unit: no `unit` needed).
     let mut text = String::from("[channels]\na0x = \"raw/a0x.uds\"\na0y = \"log.csv:a0y\"\n");
     text.push_str("a0z = \"T07:11HEADCG00H3ACZ?\"\n");
-    for n in &NINE[3..] {
-        text.push_str(&format!("{n} = \"T07/T07.mme:11HEADCG00H3ACX?\"\n"));
+    // Six codes, each its own channel (one channel for two is refused).
+    for (k, n) in NINE[3..].iter().enumerate() {
+        text.push_str(&format!("{n} = \"T07/T07.mme:11HEADCG0{k}H3ACX?\"\n"));
     }
     text.push_str("unit = \"g\"\n");
     text.push_str(&BASE[BASE.find("[package]").unwrap()..]);
@@ -572,8 +579,57 @@ fn cases(dir: &Path) -> Vec<(String, String)> {
         ),
         (
             format!("name = \"a/b\"\n{BASE}"),
-            "d.toml:1: name: expected a plain test name (it names the output ISO-MME test: no \
-             `/`, `\\` or `:`), found \"a/b\""
+            "d.toml:1: name: expected a plain test name (it names the output ISO-MME test and \
+             the summary's row: no `/`, `\\` or `:`, no control characters, no blanks at either \
+             end, at most 100 bytes), found \"a/b\""
+                .into(),
+        ),
+        (
+            format!("name = \"a\\nb\"\n{BASE}"),
+            "d.toml:1: name: expected a plain test name (it names the output ISO-MME test and \
+             the summary's row: no `/`, `\\` or `:`, no control characters, no blanks at either \
+             end, at most 100 bytes), found \"a\\nb\""
+                .into(),
+        ),
+        (
+            format!("name = \" T01\"\n{BASE}"),
+            "d.toml:1: name: expected a plain test name (it names the output ISO-MME test and \
+             the summary's row: no `/`, `\\` or `:`, no control characters, no blanks at either \
+             end, at most 100 bytes), found \" T01\""
+                .into(),
+        ),
+        (
+            format!("name = \"{}\"\n{BASE}", "x".repeat(101)),
+            format!(
+                "d.toml:1: name: expected a plain test name (it names the output ISO-MME test and \
+             the summary's row: no `/`, `\\` or `:`, no control characters, no blanks at either \
+             end, at most 100 bytes), found \"{}...\"",
+                "x".repeat(40)
+            ),
+        ),
+        // One channel for two accelerometers (a0x's standard code).
+        (
+            replace(
+                "isomme = \"T07\"\n",
+                "isomme = \"T07\"\na0y = \"11HEADCG00H3ACX?\"\n",
+            ),
+            "d.toml:3: channels.a0y names the same channel as channels.a0x: each of the nine \
+             accelerometers is a channel of its own"
+                .into(),
+        ),
+        (
+            replace("isomme = \"T07\"\n", "isomme = \"T07\"\ndt = 0.5\n"),
+            "d.toml:3: channels.dt has no effect here: every channel states its own time base \
+             (ISO-MME, UDS-1992)"
+                .into(),
+        ),
+        (
+            replace(
+                "isomme = \"T07\"\n",
+                "isomme = \"T07\"\na0x = { spec = \"raw/fifo\" }\n",
+            ),
+            "d.toml:3: channels.a0x: expected a channel spec naming a regular file (not a \
+             folder, a FIFO or a device), found \"raw/fifo\""
                 .into(),
         ),
         (

@@ -1,6 +1,7 @@
 //! The temporary files of outputs not yet committed, and what removes them
-//! when the run cannot: SIGINT (Ctrl-C), SIGTERM (`kill`, `timeout`) and
-//! SIGHUP (a closed terminal), and the tools' out-of-memory exit.
+//! when the run cannot: SIGINT (Ctrl-C), SIGTERM (`kill`, `timeout`),
+//! SIGHUP (a closed terminal) and SIGXFSZ (a write past `ulimit -f`), and
+//! the tools' out-of-memory exit.
 //!
 //! Every temporary output file is named `.nap-XXXXXX.tmp` ([`PREFIX`],
 //! six random characters, [`SUFFIX`]) and lives in its target's directory.
@@ -115,9 +116,10 @@ impl Table {
 static LIVE: Table = Table::new();
 
 /// The signals whose default action ends the process and that a user or a
-/// supervisor sends to stop a run.
+/// supervisor sends to stop a run, or the kernel sends for a write past the
+/// file-size limit.
 #[cfg(unix)]
-const SIGNALS: [c_int; 3] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
+const SIGNALS: [c_int; 4] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP, libc::SIGXFSZ];
 
 /// A temporary file's slot in the table; [`Registered::release`] (or the
 /// drop) empties it.

@@ -112,9 +112,20 @@ impl PulseArgs {
 
 /// Parses `--omega0 WX,WY,WZ` (rad/s).
 pub fn parse_omega0(s: &str) -> Result<Vec3, String> {
+    parse_three(s, "WX,WY,WZ")
+}
+
+/// Parses `--at X,Y,Z` (a point: three lengths).
+pub fn parse_point(s: &str) -> Result<Vec3, String> {
+    parse_three(s, "X,Y,Z")
+}
+
+/// Three finite numbers separated by commas; `names` says which in a
+/// message.
+fn parse_three(s: &str, names: &str) -> Result<Vec3, String> {
     let v: Vec<&str> = s.split(',').map(str::trim).collect();
     if v.len() != 3 {
-        return Err(format!("expected WX,WY,WZ (three numbers), found '{s}'"));
+        return Err(format!("expected {names} (three numbers), found '{s}'"));
     }
     let mut w = Vec3::zeros();
     for (i, x) in v.iter().enumerate() {
@@ -269,8 +280,10 @@ impl From<ModelArg> for Model {
 /// `--input` at `path`): a reader's error names its file and line, and says
 /// which tool reads the file when it is of another kind ([`wrong_tool`]);
 /// a time outside the record names the record's first or last sample and
-/// the flag that keeps the run inside it.
-pub fn record_error<E>(path: &str, e: nap_core::StreamError<E>) -> anyhow::Error
+/// the flag that keeps the run inside it; past the record's end, with the
+/// run's end time `end` (the grid's last time), that time rather than the
+/// integrator's own (an RK4 stage half a step on).
+pub fn record_error<E>(path: &str, e: nap_core::StreamError<E>, end: Option<f64>) -> anyhow::Error
 where
     E: std::error::Error + Send + Sync + 'static,
 {
@@ -281,6 +294,17 @@ where
         StreamError::OutOfRange { t, first, .. } if t < first => {
             anyhow!("{name}: {e}; give --start {} or later", Short(first))
         }
+        StreamError::OutOfRange {
+            t,
+            last: Some(last),
+            ..
+        } if t > last && end.is_some_and(|end| end > last) => anyhow!(
+            "{name}: the record ends at {} s, before the run's end time {} s; give --end {} or \
+             earlier",
+            Short(last),
+            Short(end.unwrap_or(last)),
+            Short(last)
+        ),
         StreamError::OutOfRange {
             last: Some(last), ..
         } => anyhow!("{name}: {e}; give --end {} or earlier", Short(last)),
@@ -1263,7 +1287,7 @@ pub struct AtFlags {
     /// of the head, package axes, instead of at the package origin:
     /// a_P = a_0 + wdot x r + w x (w x r), with the corrected wdot and the
     /// estimated w. In inches (or --at-unit mm).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_omega0, allow_hyphen_values = true,
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true,
           conflicts_with = "reference")]
     pub at: Option<Vec3>,
     /// Unit of --at.

@@ -46,6 +46,7 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(
     version,
+    verbatim_doc_comment,
     after_help = "File formats: docs/FORMATS.md (in the nap repository).\n\nExample (from the repository root):\n  \
         naplab --errors testdata/erterm/ERTERM009.DAT --acc-x halfsine:80,0.01 \
         --wdot-y halfsine:6000,0.012 --dt 0.0001 --end 0.05 -o lab.csv\n  \

@@ -40,8 +40,8 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(
     version,
-    after_help = "File formats: docs/FORMATS.md (in the nap repository): \"TOML test description\", \"The summary\".\n\nExample (in a scratch folder beside the repository's testdata; the series is testdata/series/README.md, its outputs go to series/out/):\n  \
-        cp -R testdata/series testdata/nap9 .\n  \
+    after_help = "File formats: docs/FORMATS.md (in the nap repository): \"TOML test description\", \"The summary\".\n\nExample (in a scratch folder, with NAP the repository's root; the series is testdata/series/README.md, its outputs go to series/out/):\n  \
+        cp -R \"$NAP/testdata/series\" \"$NAP/testdata/nap9\" .\n  \
         naprun -q series/T01.toml series/T02.toml --summary summary.csv\n  \
         naprun -j 2 --resume series/T0*.toml --summary summary.csv --html index.html"
 )]

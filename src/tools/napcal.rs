@@ -62,7 +62,9 @@ enum Command {
 /// --per-record, a noiseless record's deviations read `exact`.
 #[derive(Args, Debug)]
 #[command(
-    after_help = "File formats: docs/FORMATS.md (in the nap repository).\n\nExample:\n  napcal fit cal/*.csv -o fit.coef --report fit.txt --per-record"
+    after_help = "File formats: docs/FORMATS.md (in the nap repository).\n\nExample (from the repository root; `napcal plan` writes the records first):\n  \
+        napcal plan testdata/erterm/ERTERM004.DAT --dir cal\n  \
+        napcal fit cal/*.csv -o fit.coef --report fit.txt --per-record"
 )]
 struct FitArgs {
     /// Calibration records (trace files); `-` reads stdin.

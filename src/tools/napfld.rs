@@ -352,13 +352,15 @@ fn run(args: Args) -> Result<()> {
         samples = Box::new(all.into_iter().map(Ok));
     }
     let mut stream = SampleStream::new(samples, args.interp.into());
-    let first = stream.first_time().map_err(|e| record_error(path, e))?;
+    let first = stream
+        .first_time()
+        .map_err(|e| record_error(path, e, None))?;
     let dt = match args.run.dt {
         Some(dt) => dt,
         None => nap_core::decimal::tidy_step(
             stream
                 .first_interval()
-                .map_err(|e| record_error(path, e))?
+                .map_err(|e| record_error(path, e, None))?
                 .with_context(|| format!("{name}: one sample only; give --dt"))?,
         ),
     };
@@ -370,13 +372,14 @@ fn run(args: Args) -> Result<()> {
     args.run.check_grid(&grid)?;
     // Only the report layout prints FTIME, and it has `end` by now.
     let ftime = if grid.open { start } else { grid.t(grid.steps) };
+    let run_end = (!grid.open).then(|| grid.t(grid.steps));
     if let Some(b) = band_run(&args, &sys, grid)? {
-        return write_band_run(b, stream, |e| record_error(path, e));
+        return write_band_run(b, stream, |e| record_error(path, e, run_end));
     }
     let header = ReportHeader::new(start, dt, ftime, Arms::equal(0.0));
     let run = field_run(fm, stream, grid, method, omega0);
     write_run(
-        run.map(|s| s.map_err(|e| record_error(path, e))),
+        run.map(|s| s.map_err(|e| record_error(path, e, run_end))),
         &header,
         &args,
         text,

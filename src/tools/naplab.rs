@@ -4,12 +4,10 @@ use crate::cli::{
     error_terms, gap_warner, main_with, one_stdin, parse_hinted, record_error, wrong_tool,
     FlagHint, FormatArg, InterpArg, ModelArg, PulseArgs, RunFlags,
 };
-use anyhow::{anyhow, Result};
+use anyhow::Result;
 use clap::Parser;
 use nap_core::decimal::Short;
-use nap_core::{
-    lab_run, Coefficients, SampleStream, StreamError, SystemMatrices, TimeGrid, TraceSample,
-};
+use nap_core::{lab_run, Coefficients, SampleStream, SystemMatrices, TimeGrid, TraceSample};
 use nap_io::input::true_samples_ahead;
 use nap_io::output::{create_output, display_name, RunFiles};
 use nap_io::trace::{parallel_trace_writer, ReportHeader};
@@ -162,22 +160,12 @@ fn run(args: Args) -> Result<()> {
     let name = display_name(path, true);
     let samples = true_samples_ahead(path, &name, gap_warner("naplab"));
     let mut stream = SampleStream::new(samples, args.interp.into());
-    stream.first_time().map_err(|e| record_error(path, e))?;
+    stream
+        .first_time()
+        .map_err(|e| record_error(path, e, None))?;
     let last = grid.t(grid.steps);
-    let run = lab_run(sys, stream, grid, r.omega0()).map(|s| {
-        s.map_err(|e| match e {
-            StreamError::OutOfRange {
-                t,
-                last: Some(ends),
-                ..
-            } if t > ends => anyhow!(
-                "{name}: the record ends at {} s, before the run's end time {} s; give --end",
-                Short(ends),
-                Short(last)
-            ),
-            other => record_error(path, other),
-        })
-    });
+    let run = lab_run(sys, stream, grid, r.omega0())
+        .map(|s| s.map_err(|e| record_error(path, e, Some(last))));
     write_run(run, &header, &args)
 }
 

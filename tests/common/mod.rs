@@ -185,7 +185,8 @@ impl Dir {
     }
 
     /// Runs `script` through `sh -c` here, with the built tools first on
-    /// PATH and `testdata` reachable as in the repository root.
+    /// PATH, `testdata` reachable as in the repository root and `NAP` the
+    /// repository root (as the README sets it).
     pub fn sh(&self, script: &str) -> Run {
         let testdata = self.join("testdata");
         if !testdata.exists() {
@@ -197,7 +198,8 @@ impl Dir {
         let mut cmd = Command::new("sh");
         cmd.arg("-c")
             .arg(script)
-            .env("PATH", std::env::join_paths(paths).unwrap());
+            .env("PATH", std::env::join_paths(paths).unwrap())
+            .env("NAP", root());
         self.spawn(cmd, None)
     }
 

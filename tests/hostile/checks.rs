@@ -604,16 +604,22 @@ fn napfld_range_errors_name_the_records_own_ends() {
     let lab = lab_trace();
     let c = coefficients();
     let files: [(&str, &[u8]); 2] = [("lab.csv", &lab), ("c.coef", &c)];
-    // Beyond the end: the record's last sample, not the window's first.
-    fails(
-        &files,
-        "napfld",
-        &[
-            "--coef", "c.coef", "--input", "lab.csv", "--end", "0.2", "-o", "out.csv",
-        ],
-        "lab.csv: time 0.1",
-        "s lies after the record's last sample at 0.1 s; give --end 0.1 or earlier",
-    );
+    // Beyond the end: the record's last sample and the run's end as given,
+    // not the window's first sample or an RK4 stage's time (0.1005 s).
+    for end in ["0.2", "5"] {
+        fails(
+            &files,
+            "napfld",
+            &[
+                "--coef", "c.coef", "--input", "lab.csv", "--end", end, "-o", "out.csv",
+            ],
+            &format!(
+                "lab.csv: the record ends at 0.1 s, before the run's end time {end} s; give --end \
+                 0.1 or earlier\n"
+            ),
+            "",
+        );
+    }
     // Before the start: the record's first sample, not "(0 .. 0.003)".
     let msg = fails(
         &files,

@@ -607,17 +607,18 @@ fn napfld_range_errors_name_the_records_own_ends() {
     // Beyond the end: the record's last sample and the run's end as given,
     // not the window's first sample or an RK4 stage's time (0.1005 s).
     for end in ["0.2", "5"] {
+        let msg = format!(
+            "lab.csv: the record ends at 0.1 s, before the run's end time {end} s; give --end 0.1 \
+             or earlier"
+        );
         fails(
             &files,
             "napfld",
             &[
                 "--coef", "c.coef", "--input", "lab.csv", "--end", end, "-o", "out.csv",
             ],
-            &format!(
-                "lab.csv: the record ends at 0.1 s, before the run's end time {end} s; give --end \
-                 0.1 or earlier\n"
-            ),
-            "",
+            &msg,
+            &format!("{msg}\n"),
         );
     }
     // Before the start: the record's first sample, not "(0 .. 0.003)".

@@ -516,6 +516,11 @@ fn an_output_over_the_tests_own_input_fails_that_test_and_the_others_run() {
              writing it would destroy the description",
         ),
         (
+            set("csv", "T01/extra.csv"),
+            "outputs.csv series/T01/extra.csv lies inside the test's input series/T01, a folder \
+             that is read: writing there would change the input",
+        ),
+        (
             set("csv", "out/T01/x.csv"),
             "outputs.isomme series/out/T01 is a folder that holds outputs.csv \
              series/out/T01/x.csv: one output would overwrite or remove the other",
@@ -555,16 +560,28 @@ fn an_output_named_by_a_link_is_compared_by_what_it_names() {
     std::os::unix::fs::symlink("T01/T01.mme", s.join("soft.csv")).unwrap();
     fs::hard_link(s.join("T01/Channel/T01.002"), s.join("hard.csv")).unwrap();
     std::os::unix::fs::symlink("T01", s.join("folder")).unwrap();
+    const DESTROYS: &str = ": writing it would destroy the input";
     let cases = [
         (
             "soft.csv",
-            "outputs.csv series/soft.csv is also the test's input series/T01/T01.mme",
+            format!(
+                "outputs.csv series/soft.csv is also the test's input series/T01/T01.mme{DESTROYS}"
+            ),
         ),
         (
             "hard.csv",
-            "outputs.csv series/hard.csv is also the test's input series/T01/Channel/T01.002",
+            format!(
+                "outputs.csv series/hard.csv is also the test's input \
+                 series/T01/Channel/T01.002{DESTROYS}"
+            ),
         ),
-        ("folder/new.csv", ""),
+        // A new file in the input test's folder, named through a link.
+        (
+            "folder/new.csv",
+            "outputs.csv series/folder/new.csv lies inside the test's input series/T01, a folder \
+             that is read: writing there would change the input"
+                .to_string(),
+        ),
     ];
     for (csv, want) in cases {
         variant(&dir, "x", |t| {
@@ -572,25 +589,15 @@ fn an_output_named_by_a_link_is_compared_by_what_it_names() {
         });
         let before = inputs_of(&dir);
         let r = naprun(dir.path(), &["-q", "series/x.toml"]);
-        assert!(
-            inputs_of(&dir) == before || want.is_empty(),
-            "{csv}: an input changed"
+        assert!(inputs_of(&dir) == before, "{csv}: an input changed");
+        assert_eq!(r.code, 1);
+        assert_eq!(
+            r.stderr,
+            format!(
+                "naprun: series/x.toml: {want} (choose another output)\nnaprun: 1 of 1 tests \
+                 failed\n"
+            )
         );
-        if want.is_empty() {
-            // A new file in the input folder, through a link: nothing is
-            // lost, the test runs.
-            r.ok();
-            assert!(s.join("T01/new.csv").exists());
-        } else {
-            assert_eq!(r.code, 1);
-            assert_eq!(
-                r.stderr,
-                format!(
-                    "naprun: series/x.toml: {want}: writing it would destroy the input (choose \
-                     another output)\nnaprun: 1 of 1 tests failed\n"
-                )
-            );
-        }
     }
 }
 
@@ -625,6 +632,11 @@ fn a_conflict_between_tests_or_with_the_summary_refuses_the_batch_and_writes_not
              series/T02.toml: writing it would destroy the input",
         ),
         (
+            vec!["series/w.toml", "series/T02.toml"],
+            "outputs.csv series/T02/w.csv of series/w.toml lies inside the input series/T02 of \
+             series/T02.toml, a folder that is read: writing there would change the input",
+        ),
+        (
             vec!["--summary", "series/out/T01/s.csv", "series/T01.toml"],
             "outputs.isomme series/out/T01 of series/T01.toml is a folder that holds \
              --summary series/out/T01/s.csv: one output would overwrite or remove the other",
@@ -635,6 +647,11 @@ fn a_conflict_between_tests_or_with_the_summary_refuses_the_batch_and_writes_not
         series_copy(dir.path());
         // y: T01's outputs under another name; z: writes over T02's input.
         variant(&dir, "y", |t| t);
+        // w: writes its trace into T02's test folder.
+        variant(&dir, "w", |t| {
+            t.replace("csv = \"out/T01.csv\"", "csv = \"T02/w.csv\"")
+                .replace("isomme = \"out/T01\"", "isomme = \"out/w\"")
+        });
         variant(&dir, "z", |t| {
             t.replace("isomme = \"out/T01\"", "isomme = \"T02\"")
                 .replace("csv = \"out/T01.csv\"", "csv = \"out/z.csv\"")

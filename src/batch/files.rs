@@ -3,8 +3,9 @@
 //!
 //! * a test's own output may not be one of its inputs (the description,
 //!   a channel file, a file of its ISO-MME test, the calibration file), nor
-//!   an ISO-MME output folder hold one of them or the test's csv: that test
-//!   fails, and the others run ([`own_conflict`]);
+//!   an ISO-MME output folder hold one of them or the test's csv, nor an
+//!   output lie inside the ISO-MME test folder it reads: that test fails,
+//!   and the others run ([`own_conflict`]);
 //! * across the batch, no output of one test may be, or hold, another
 //!   test's input or output, the summary or the page, and no description
 //!   may be given twice: the whole batch is refused and nothing is written
@@ -51,22 +52,32 @@ struct Item {
     at: PathBuf,
     /// An existing regular file's device and inode.
     id: Option<(u64, u64)>,
+    /// An existing folder (an ISO-MME test read from its folder).
+    folder: bool,
 }
 
 impl Item {
     fn new(test: Option<usize>, role: Role, path: &Path) -> Item {
         let target = final_target(path).unwrap_or_else(|_| path.to_path_buf());
-        let id = fs::metadata(&target)
-            .ok()
-            .filter(fs::Metadata::is_file)
-            .map(|m| dev_ino(&m));
+        let meta = fs::metadata(&target).ok();
+        let id = meta.as_ref().filter(|m| m.is_file()).map(|m| dev_ino(m));
         Item {
             test,
             role,
             shown: path.display().to_string(),
             at: located(&target),
             id,
+            folder: meta.is_some_and(|m| m.is_dir()),
         }
+    }
+
+    /// Whether `self` (an output) lies inside `input`, a folder a test
+    /// reads: writing it would add to that test.
+    fn inside(&self, input: &Item) -> bool {
+        input.folder
+            && input.role == Role::Input
+            && self.at != input.at
+            && self.at.starts_with(&input.at)
     }
 
     /// Whether writing `self` would replace or remove `other`: the same
@@ -224,7 +235,12 @@ fn conflict(out: &Item, other: &Item, names: &[String], own: bool) -> String {
         Role::Input => "writing it would destroy the input",
         Role::Output(_) => "one output would overwrite or remove the other",
     };
-    if out.same(other) {
+    if out.inside(other) {
+        format!(
+            "{o} lies inside {x}, a folder that is read: writing there would change the input \
+             (choose another output)"
+        )
+    } else if out.same(other) {
         format!("{o} is also {x}: {destroys} (choose another output)")
     } else {
         format!("{o} is a folder that holds {x}: {destroys} (choose another output)")
@@ -235,13 +251,17 @@ fn conflict(out: &Item, other: &Item, names: &[String], own: bool) -> String {
 /// inputs or its other output, as a message (the description's name is
 /// the caller's to add).
 pub fn own_conflict(t: &TestFiles) -> Option<String> {
-    for (i, out) in t.items.iter().enumerate() {
-        if !matches!(out.role, Role::Output(_)) {
-            continue;
-        }
-        for (j, x) in t.items.iter().enumerate() {
-            if i != j && out.covers(x) {
-                return Some(conflict(out, x, &[], true));
+    // What an output would destroy first, then what it would add to.
+    let hits: [fn(&Item, &Item) -> bool; 2] = [Item::covers, Item::inside];
+    for hit in hits {
+        for (i, out) in t.items.iter().enumerate() {
+            if !matches!(out.role, Role::Output(_)) {
+                continue;
+            }
+            for (j, x) in t.items.iter().enumerate() {
+                if i != j && hit(out, x) {
+                    return Some(conflict(out, x, &[], true));
+                }
             }
         }
     }
@@ -309,6 +329,27 @@ pub fn batch_conflict(
                     "{}; nothing was run",
                     conflict(out, x, names, false)
                 ));
+            }
+        }
+    }
+    // Then an output inside a folder another test reads (it would add
+    // to that test, not destroy it).
+    let folders: HashMap<&Path, usize> = items
+        .iter()
+        .enumerate()
+        .filter(|(_, i)| i.folder && i.role == Role::Input)
+        .map(|(k, i)| (i.at.as_path(), k))
+        .collect();
+    for out in items.iter().filter(|i| matches!(i.role, Role::Output(_))) {
+        for a in out.at.ancestors().skip(1) {
+            if let Some(&k) = folders.get(a) {
+                let x = &items[k];
+                if out.test.is_none() || out.test != x.test {
+                    return Some(format!(
+                        "{}; nothing was run",
+                        conflict(out, x, names, false)
+                    ));
+                }
             }
         }
     }

@@ -33,10 +33,11 @@ use std::process::ExitCode;
 /// error-term or coefficient file), keeping its row from the summary file.
 /// Progress shows on a terminal (not with -q or when stderr is not one).
 ///
-/// Nothing is written over what a test reads: before any test runs, a test
-/// whose output is (or, an ISO-MME folder, holds) one of its own inputs
-/// fails, and outputs that meet another test's files, the summary or the
-/// page, or a description given twice, refuse the whole batch.
+/// Nothing is written over or into what a test reads: before any test
+/// runs, a test whose output is (or, an ISO-MME folder, holds) one of its
+/// own inputs, or lies inside the test folder it reads, fails; outputs that
+/// meet another test's files, the summary or the page, or a description
+/// given twice, refuse the whole batch.
 #[derive(Parser, Debug)]
 #[command(
     version,

@@ -60,7 +60,7 @@ impl Item {
     fn new(test: Option<usize>, role: Role, path: &Path) -> Item {
         let target = final_target(path).unwrap_or_else(|_| path.to_path_buf());
         let meta = fs::metadata(&target).ok();
-        let id = meta.as_ref().filter(|m| m.is_file()).map(|m| dev_ino(m));
+        let id = meta.as_ref().filter(|m| m.is_file()).map(dev_ino);
         Item {
             test,
             role,

@@ -843,6 +843,16 @@ impl Cx<'_> {
     /// An input file that must exist.
     fn input_file(&self, key: &str, v: &Spanned<String>) -> Result<PathBuf, DescriptionError> {
         let p = self.resolve(v.get_ref());
+        if !v.get_ref().is_empty() && p.exists() && !p.is_file() {
+            return Err(self.err(
+                v.span(),
+                bad(
+                    key,
+                    "a regular file (not a folder, a FIFO or a device)",
+                    v.get_ref(),
+                ),
+            ));
+        }
         if v.get_ref().is_empty() || !p.is_file() {
             return Err(self.err(
                 v.span(),

@@ -637,6 +637,18 @@ fn cases(dir: &Path) -> Vec<(String, String)> {
             "d.toml:1: version: this reader knows version 1, found 2".into(),
         ),
         (
+            replace("package.dat", "raw"),
+            "d.toml:6: package.errors: expected a regular file (not a folder, a FIFO or a \
+             device), found \"raw\""
+                .into(),
+        ),
+        (
+            replace("package.dat", "raw/fifo"),
+            "d.toml:6: package.errors: expected a regular file (not a folder, a FIFO or a \
+             device), found \"raw/fifo\""
+                .into(),
+        ),
+        (
             replace("package.dat", "package.dta"),
             format!(
                 "d.toml:6: package.errors: no such file {}",

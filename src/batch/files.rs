@@ -19,7 +19,7 @@
 //! ISO-MME output folder is replaced whole ([`nap_io::isomme::write_test`]).
 
 use nap_io::description::TestDescription;
-use nap_io::output::final_target;
+use nap_io::output::{dev_ino, final_target};
 use std::collections::HashMap;
 use std::fs;
 use std::path::{Component, Path, PathBuf};
@@ -121,22 +121,6 @@ fn located(path: &Path) -> PathBuf {
         }
     }
     abs
-}
-
-#[cfg(unix)]
-fn dev_ino(meta: &fs::Metadata) -> (u64, u64) {
-    use std::os::unix::fs::MetadataExt;
-    (meta.dev(), meta.ino())
-}
-
-/// Without inodes, files are compared by where they are only.
-#[cfg(not(unix))]
-fn dev_ino(_meta: &fs::Metadata) -> (u64, u64) {
-    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-    (
-        u64::MAX,
-        NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
-    )
 }
 
 /// `path` and, when it is a folder, the files below it down to
@@ -305,6 +289,8 @@ pub fn batch_conflict(
             return Some(format!("{given}: each test runs once (give it once)"));
         }
     }
+    let refused =
+        |out: &Item, x: &Item| format!("{}; nothing was run", conflict(out, x, names, false));
     // Outputs by where they are, and existing ones by inode, so that each
     // path is looked up by its own place and its folders'.
     let mut at: HashMap<&Path, Vec<usize>> = HashMap::new();
@@ -325,10 +311,7 @@ pub fn batch_conflict(
             // A test's own paths are [`own_conflict`]'s.
             let own = out.test.is_some() && out.test == x.test;
             if o != k && !own {
-                return Some(format!(
-                    "{}; nothing was run",
-                    conflict(out, x, names, false)
-                ));
+                return Some(refused(out, x));
             }
         }
     }
@@ -345,10 +328,7 @@ pub fn batch_conflict(
             if let Some(&k) = folders.get(a) {
                 let x = &items[k];
                 if out.test.is_none() || out.test != x.test {
-                    return Some(format!(
-                        "{}; nothing was run",
-                        conflict(out, x, names, false)
-                    ));
+                    return Some(refused(out, x));
                 }
             }
         }

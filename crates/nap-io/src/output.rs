@@ -33,7 +33,7 @@ use thiserror::Error;
 mod same;
 pub mod temporaries;
 
-pub use same::{RunFiles, SameFileError};
+pub use same::{dev_ino, RunFiles, SameFileError};
 
 /// Size of the read and write buffers.
 const BUF: usize = 1 << 16;

@@ -223,13 +223,12 @@ const MAX_MME_BYTES: u64 = 1 << 20;
 
 /// Whether an `.mme`'s text carries nap's mark: a `Comments` line whose
 /// value begins `nap ` or `nap:`, the provenance nap's writers give it
-/// (`nap napfld 0.1.0: corrected with ...`).
-fn written_by_nap(text: &str) -> bool {
-    text.lines().any(|l| {
-        l.split_once(':').is_some_and(|(k, v)| {
-            let v = v.trim_start();
-            k.trim() == "Comments" && (v.starts_with("nap ") || v.starts_with("nap:"))
-        })
+/// (`nap napfld 0.1.0: corrected with ...`). An `.mme` that does not read
+/// as a header is not nap's.
+fn written_by_nap(text: &str, name: &str) -> bool {
+    Header::parse(text, name).is_ok_and(|h| {
+        h.get_all("Comments")
+            .any(|v| v.starts_with("nap ") || v.starts_with("nap:"))
     })
 }
 
@@ -283,7 +282,7 @@ fn why_kept(dir: &Path) -> io::Result<Option<TestError>> {
         fs::File::open(dir.join(&m))?
             .take(MAX_MME_BYTES)
             .read_to_end(&mut text)?;
-        if !written_by_nap(&String::from_utf8_lossy(&text)) {
+        if !written_by_nap(&String::from_utf8_lossy(&text), &m) {
             return Ok(Some(TestError::NotWrittenByNap {
                 what: format!("the test {m}"),
             }));

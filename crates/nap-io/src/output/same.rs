@@ -181,15 +181,16 @@ fn existing(path: &Path) -> Option<Identity> {
     Some(Identity::File(dev, ino))
 }
 
+/// A file's device and inode: two names with the same pair are one file.
 #[cfg(unix)]
-fn dev_ino(meta: &std::fs::Metadata) -> (u64, u64) {
+pub fn dev_ino(meta: &std::fs::Metadata) -> (u64, u64) {
     use std::os::unix::fs::MetadataExt;
     (meta.dev(), meta.ino())
 }
 
 /// Without inodes, no two files are known to be one (the check passes).
 #[cfg(not(unix))]
-fn dev_ino(_meta: &std::fs::Metadata) -> (u64, u64) {
+pub fn dev_ino(_meta: &std::fs::Metadata) -> (u64, u64) {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     (
         u64::MAX,

@@ -616,13 +616,15 @@ pub fn iso_channels(d: &TestDescription, c: &Corrected) -> Result<Vec<OutChannel
 /// Writes the outputs the description asks for.
 pub fn write_outputs(d: &TestDescription, c: &Corrected) -> Result<()> {
     // What either writer would refuse is found before either writes, so
-    // that a refused test leaves no output.
-    if let Some((i, j)) = c
-        .rows
-        .iter()
-        .enumerate()
-        .find_map(|(i, r)| r.iter().position(|v| !v.is_finite()).map(|j| (i, j)))
-    {
+    // that a refused test leaves no output (the csv writer refuses a value
+    // that is not finite; a test without a csv keeps its trace unchecked).
+    let bad_row = || {
+        c.rows
+            .iter()
+            .enumerate()
+            .find_map(|(i, r)| r.iter().position(|v| !v.is_finite()).map(|j| (i, j)))
+    };
+    if let Some((i, j)) = d.outputs.csv.as_ref().and_then(|_| bad_row()) {
         bail!(
             "{}: the corrected trace's {} at sample {i} (t = {} s) is {}: not written",
             d.file,

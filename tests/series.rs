@@ -213,7 +213,7 @@ fn recover(d: &TestDescription, rec: &Record) -> (Vec<TraceSample>, FieldMatrice
     }
     let nine = Nine::new(d.package.arms).unwrap();
     let m = nine
-        .combine_records(std::array::from_fn(|k| zeroed[k].as_slice()))
+        .combine_records(&std::array::from_fn::<_, 9, _>(|k| zeroed[k].as_slice()))
         .unwrap();
     let Calibration::ErrorTerms { path, model } = &d.package.calibration else {
         panic!("the series gives error terms")

@@ -387,7 +387,9 @@ fn system(d: &TestDescription) -> Result<SystemMatrices> {
 pub fn process(d: &TestDescription) -> Result<Corrected> {
     let rec = read_record(d)?;
     let nine = Nine::new(d.package.arms)?;
-    let m = nine.combine_records(std::array::from_fn(|k| rec.channels[k].as_slice()))?;
+    let m = nine.combine_records(&std::array::from_fn::<_, 9, _>(|k| {
+        rec.channels[k].as_slice()
+    }))?;
     let fm = system(d)?
         .field()
         .with_context(|| format!("{}: the coefficients cannot correct anything", d.file))?;

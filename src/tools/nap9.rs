@@ -291,7 +291,7 @@ fn run(args: Args) -> Result<()> {
         .map_err(channel_error)?
     {
         let v = &block.values;
-        let outputs = nine.combine_records(std::array::from_fn(|i| v[i].as_slice()))?;
+        let outputs = nine.combine_records(&std::array::from_fn::<_, 9, _>(|i| v[i].as_slice()))?;
         for (t, x) in block.times.iter().zip(&outputs) {
             w.write(*t, x)?;
         }

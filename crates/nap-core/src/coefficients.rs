@@ -45,11 +45,9 @@
 
 use crate::dual::Real;
 use crate::error_terms::{Arms, ErrorTerms, Sensor};
+pub use crate::kinematics::{regressors, PER_CHANNEL};
+use crate::layout::Package;
 use crate::Vec3;
-
-/// Number of coefficients per channel: bias, 3 angular accelerations, 6
-/// angular-velocity products, 3 linear accelerations.
-pub const PER_CHANNEL: usize = 13;
 
 /// Which coefficient model to build from error terms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -149,160 +147,48 @@ impl Coefficients {
     /// Builds the coefficients of a package from its error terms.
     pub fn from_error_terms(terms: &ErrorTerms, model: Model) -> Coefficients {
         Coefficients {
-            rows: coefficient_rows(&terms.rows, &terms.arms, model),
+            rows: coefficient_rows(&terms.layout.bind(&terms.arms), &terms.rows, model),
         }
     }
 }
 
 /// The 78 coefficients (`[channel][k]` as in [`Coefficients::rows`]) of a
-/// package whose nine error rows `E_ij0 E_ij1 E_ij2 E_ij3 S_ij1 S_ij2 S_ij3`
-/// ([`ErrorTerms::rows`], [`Sensor::ALL`] order) are given over any [`Real`]
-/// scalar, on the constant `arms`.
+/// package of layout `package` whose error rows `E_ij0 E_ij1 E_ij2 E_ij3
+/// S_ij1 S_ij2 S_ij3` (one per sensor, the layout's order;
+/// [`ErrorTerms::rows`]) are given over any [`Real`] scalar.
 ///
 /// This is the one implementation of the coefficient model: with `f64` it is
 /// [`Coefficients::from_error_terms`]; with [`Dual`](crate::dual::Dual) or
 /// [`HyperDual`](crate::dual::HyperDual) error terms it gives the exact first
 /// or second derivatives of every coefficient with respect to the error
-/// terms (`uncertainty` builds the Jacobian so).
+/// terms (`uncertainty` builds the Jacobian so). The kinematics and the
+/// combination are the layout's ([`Package::coefficient_rows`]); for the
+/// 3-2-2-2 (A1-17..A1-19, Appendix A3) they are the report's formulas, in
+/// the report's order of operations.
 pub fn coefficient_rows<T: Real>(
-    rows: &[[T; 7]; 9],
-    arms: &Arms,
+    package: &Package,
+    rows: &[[T; 7]],
     model: Model,
 ) -> [[T; PER_CHANNEL]; 6] {
-    let zero = T::constant(0.0);
-    // Error part of each sensor's 13-term row, split into its first-order
-    // part and the location x sensitivity product.
-    let mut first = [[zero; PER_CHANNEL]; 9];
-    let mut product = [[zero; PER_CHANNEL]; 9];
-    for s in Sensor::ALL {
-        (first[s.row()], product[s.row()]) = sensor_error_rows(&rows[s.row()], arms, s);
-    }
     // Figure 2-2 drops the products in the angular channels (also those
     // entering through the origin sensors); every model keeps them in the
     // linear channels, as Figure 2-2 and Table A3-2 do.
-    let angular_products = model == Model::Exact;
-    let ang = |s: Sensor, k: usize| {
-        let p = if angular_products {
-            product[s.row()][k]
-        } else {
-            zero
-        };
-        first[s.row()][k] + p
-    };
-    let lin = |s: Sensor, k: usize| first[s.row()][k] + product[s.row()][k];
-    let (r1, r2, r3) = (arms.of(1), arms.of(2), arms.of(3));
-    let mut out = [[zero; PER_CHANNEL]; 6];
-    // Term k of all six channels at once: the formulas read by channel.
-    #[allow(clippy::needless_range_loop)]
-    for k in 0..PER_CHANNEL {
-        // A1-17..A1-19 (= A1-33..A1-35).
-        out[0][k] = (ang(Sensor::Y3, k) - ang(Sensor::O3, k)) / (2.0 * r2)
-            - (ang(Sensor::Z2, k) - ang(Sensor::O2, k)) / (2.0 * r3);
-        out[1][k] = (ang(Sensor::Z1, k) - ang(Sensor::O1, k)) / (2.0 * r3)
-            - (ang(Sensor::X3, k) - ang(Sensor::O3, k)) / (2.0 * r1);
-        out[2][k] = (ang(Sensor::X2, k) - ang(Sensor::O2, k)) / (2.0 * r1)
-            - (ang(Sensor::Y1, k) - ang(Sensor::O1, k)) / (2.0 * r2);
-        // Appendix A3: the linear outputs are the origin sensors.
-        out[3][k] = lin(Sensor::O1, k);
-        out[4][k] = lin(Sensor::O2, k);
-        out[5][k] = lin(Sensor::O3, k);
-    }
-    if model == Model::Report {
-        apply_report_slips(&mut out, rows, arms);
+    let mut out = package.coefficient_rows(rows, model == Model::Exact);
+    // The report's slips are slips of its 3-2-2-2 formulas.
+    if model == Model::Report && package.layout().is_nap_3222() {
+        apply_report_slips(&mut out, rows, &package.arms());
     }
     out
 }
 
-/// Nominal position of a location: the origin, or `rho_i` along axis `i`.
+/// Nominal position of a 3-2-2-2 location: the origin, or `rho_i` along
+/// axis `i`.
 pub fn nominal_position(arms: &Arms, location: usize) -> Vec3 {
     let mut p = Vec3::zeros();
     if location > 0 {
         p[location - 1] = arms.of(location);
     }
     p
-}
-
-/// Unit vector of direction `j` = 1, 2, 3.
-fn unit<T: Real>(j: usize) -> [T; 3] {
-    let mut u = [T::constant(0.0); 3];
-    u[j - 1] = T::constant(1.0);
-    u
-}
-
-/// `a x b`, in the operation order of nalgebra's `Vector3::cross`.
-#[inline]
-fn cross<T: Real>(a: &[T; 3], b: &[T; 3]) -> [T; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-/// `a . b`, in the operation order of nalgebra's `Vector3::dot`.
-#[inline]
-fn dot<T: Real>(a: &[T; 3], b: &[T; 3]) -> T {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-/// The 13 coefficients of the rotational part of `v . a(q)`, that is of
-/// `v . (wdot x q + w x (w x q))` (A1-13 without the origin's `a0`), in the
-/// regressors
-/// `[1, wdot_x, wdot_y, wdot_z, wx^2, wy^2, wz^2, wx*wy, wx*wz, wy*wz, a0x, a0y, a0z]`;
-/// it is bilinear in `(v, q)` and leaves the constant and `a0` slots zero.
-///
-/// * `v . (wdot x q) = wdot . (q x v)`;
-/// * `v . (w x (w x q)) = (v.w)(w.q) - (v.q)|w|^2`, whose `w_a^2` coefficient is
-///   `v_a q_a - v.q` and whose `w_a w_b` coefficient is `v_a q_b + v_b q_a`.
-pub fn regressors(v: &Vec3, q: &Vec3) -> [f64; PER_CHANNEL] {
-    regressors_of(&[v.x, v.y, v.z], &[q.x, q.y, q.z])
-}
-
-/// [`regressors`] over any [`Real`] scalar.
-fn regressors_of<T: Real>(v: &[T; 3], q: &[T; 3]) -> [T; PER_CHANNEL] {
-    let zero = T::constant(0.0);
-    let qv = cross(q, v);
-    let vq = dot(v, q);
-    [
-        zero,
-        qv[0],
-        qv[1],
-        qv[2],
-        v[0] * q[0] - vq,
-        v[1] * q[1] - vq,
-        v[2] * q[2] - vq,
-        v[0] * q[1] + v[1] * q[0],
-        v[0] * q[2] + v[2] * q[0],
-        v[1] * q[2] + v[2] * q[1],
-        zero,
-        zero,
-        zero,
-    ]
-}
-
-/// The error part of one sensor's output row: everything of
-/// `E_ij0 + (u_j + e) . a(p + d)` except the nominal `u_j . a(p)`, returned as
-/// (first-order part `E_ij0 + u_j . a(d) + e . a(p)`, product part `e . a(d)`).
-/// `row` is the sensor's `E_ij0 E_ij1 E_ij2 E_ij3 S_ij1 S_ij2 S_ij3`.
-fn sensor_error_rows<T: Real>(
-    row: &[T; 7],
-    arms: &Arms,
-    s: Sensor,
-) -> ([T; PER_CHANNEL], [T; PER_CHANNEL]) {
-    let p = nominal_position(arms, s.location());
-    let p = [T::constant(p.x), T::constant(p.y), T::constant(p.z)];
-    let u = unit::<T>(s.direction());
-    let e = [row[1], row[2], row[3]];
-    let d = [row[4], row[5], row[6]];
-    let mut first = regressors_of(&u, &d);
-    for (r, x) in first.iter_mut().zip(regressors_of(&e, &p)) {
-        *r += x;
-    }
-    // The origin's acceleration reaches the sensor unchanged: `(u + e) . a0`,
-    // whose error part is `e . a0`.
-    first[0] += row[0];
-    first[10..].copy_from_slice(&e);
-    (first, regressors_of(&e, &d))
 }
 
 /// Applies the three slips of the printed Figure 2-2 to first-order
@@ -315,7 +201,7 @@ fn sensor_error_rows<T: Real>(
 ///   Table A1-2's B1, whose printed sign is also `+`);
 /// * CA0 is printed `(E120 - E010 - E210 + E010)/(2R)`: the second E010 should
 ///   be E020 (Table A1-2's C0 has it right).
-fn apply_report_slips<T: Real>(c: &mut [[T; PER_CHANNEL]; 6], rows: &[[T; 7]; 9], arms: &Arms) {
+fn apply_report_slips<T: Real>(c: &mut [[T; PER_CHANNEL]; 6], rows: &[[T; 7]], arms: &Arms) {
     let (r1, r2) = (arms.of(1), arms.of(2));
     // S231 and S031: location errors along x (column 4) of the z sensors on
     // the y axis and at the origin; E312: the x sensor on z, sensitivity to y;

@@ -8,9 +8,18 @@
 //! sensitivity to the x, y, z component of the acceleration at the sensor
 //! (equations A1-23..A1-25), so `k = j` is the scale-factor error.
 //! `S<i><j><k>` is that sensor's location error (inches) along `k`.
+//!
+//! The same seven columns serve every layout (`layout`): an error-term set
+//! carries its [`Layout`] and one row per sensor in the layout's order. For
+//! a rate sensor the bias is in rad/s and the sensitivities act on the
+//! angular velocity; its location errors do not matter.
 
-/// One of the nine accelerometers, in the row order of an error file
-/// (01 02 03 12 13 21 23 31 32: location, direction).
+pub use crate::layout::Arms;
+use crate::layout::Layout;
+
+/// One of the nine accelerometers of the 3-2-2-2 layout, in the row order
+/// of an error file (01 02 03 12 13 21 23 31 32: location, direction;
+/// [`Layout::NAP_3222`]), for the formulas that name them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Sensor {
     /// Origin, measuring x.
@@ -34,7 +43,8 @@ pub enum Sensor {
 }
 
 impl Sensor {
-    /// All nine sensors in the row order of an error file.
+    /// All nine sensors in the row order of an error file (the order of
+    /// [`Layout::NAP_3222`], which a test checks).
     pub const ALL: [Sensor; 9] = [
         Sensor::O1,
         Sensor::O2,
@@ -49,21 +59,12 @@ impl Sensor {
 
     /// Location index: 0 origin, 1 on x, 2 on y, 3 on z.
     pub const fn location(self) -> usize {
-        match self {
-            Sensor::O1 | Sensor::O2 | Sensor::O3 => 0,
-            Sensor::X2 | Sensor::X3 => 1,
-            Sensor::Y1 | Sensor::Y3 => 2,
-            Sensor::Z1 | Sensor::Z2 => 3,
-        }
+        Layout::NAP_3222[self as usize].0
     }
 
     /// Measuring direction: 1 x, 2 y, 3 z.
     pub const fn direction(self) -> usize {
-        match self {
-            Sensor::O1 | Sensor::Y1 | Sensor::Z1 => 1,
-            Sensor::O2 | Sensor::X2 | Sensor::Z2 => 2,
-            Sensor::O3 | Sensor::X3 | Sensor::Y3 => 3,
-        }
+        Layout::NAP_3222[self as usize].1
     }
 
     /// Row of this sensor in an error file (0-based).
@@ -73,19 +74,9 @@ impl Sensor {
 
     /// The sensor at location `i` measuring along `j` (report numbering), if
     /// the 3-2-2-2 layout has one.
-    pub const fn from_indices(i: usize, j: usize) -> Option<Sensor> {
-        Some(match (i, j) {
-            (0, 1) => Sensor::O1,
-            (0, 2) => Sensor::O2,
-            (0, 3) => Sensor::O3,
-            (1, 2) => Sensor::X2,
-            (1, 3) => Sensor::X3,
-            (2, 1) => Sensor::Y1,
-            (2, 3) => Sensor::Y3,
-            (3, 1) => Sensor::Z1,
-            (3, 2) => Sensor::Z2,
-            _ => return None,
-        })
+    pub fn from_indices(i: usize, j: usize) -> Option<Sensor> {
+        let row = Layout::NAP_3222.iter().position(|&s| s == (i, j))?;
+        Some(Sensor::ALL[row])
     }
 
     /// The report's two-digit label, e.g. `"23"` for the z sensor on the y axis.
@@ -94,29 +85,7 @@ impl Sensor {
     }
 }
 
-/// Moment arms (inches) of locations 1, 2 and 3 (rho_1, rho_2, rho_3 of
-/// Appendix A1). The report's files carry one R for all three.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Arms(pub [f64; 3]);
-
-impl Arms {
-    /// Three equal arms (the 4-value header form `STIME, DTIME, FTIME, R`).
-    pub const fn equal(r: f64) -> Arms {
-        Arms([r, r, r])
-    }
-
-    /// Arm of location `i` (1, 2 or 3); location 0 has none.
-    pub fn of(&self, i: usize) -> f64 {
-        self.0[i - 1]
-    }
-
-    /// True when the three arms are equal (the report's case).
-    pub fn is_equal(&self) -> bool {
-        self.0[0] == self.0[1] && self.0[1] == self.0[2]
-    }
-}
-
-/// An error-term matrix (Appendix E) with its header.
+/// An error-term matrix (Appendix E) with its header, for a layout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ErrorTerms {
     /// Start time of the run (s): STIME.
@@ -125,22 +94,32 @@ pub struct ErrorTerms {
     pub dtime: f64,
     /// Finish time of the run (s): FTIME.
     pub ftime: f64,
-    /// Moment arms (inches).
+    /// Moment arms (inches). For 3-3-3 the first is the radius; for 3-2-1
+    /// the first two are the arms on x and y; a layout from data does not
+    /// use them.
     pub arms: Arms,
-    /// The nine rows `E_ij0 E_ij1 E_ij2 E_ij3 S_ij1 S_ij2 S_ij3`, in
-    /// [`Sensor::ALL`] order.
-    pub rows: [[f64; 7]; 9],
+    /// The layout the rows belong to (3-2-2-2 for the report's files).
+    pub layout: Layout,
+    /// One row `E_ij0 E_ij1 E_ij2 E_ij3 S_ij1 S_ij2 S_ij3` per sensor, in
+    /// the layout's order ([`Sensor::ALL`] for the 3-2-2-2).
+    pub rows: Vec<[f64; 7]>,
 }
 
 impl ErrorTerms {
-    /// A perfect package (ERTERM000): every error term zero.
+    /// A perfect 3-2-2-2 package (ERTERM000): every error term zero.
     pub fn perfect(arm: f64) -> ErrorTerms {
+        ErrorTerms::perfect_of(Layout::nap_3222(), Arms::equal(arm))
+    }
+
+    /// A perfect package of any layout: every error term zero.
+    pub fn perfect_of(layout: Layout, arms: Arms) -> ErrorTerms {
         ErrorTerms {
             stime: 0.0,
             dtime: 0.001,
             ftime: 0.1,
-            arms: Arms::equal(arm),
-            rows: [[0.0; 7]; 9],
+            arms,
+            rows: vec![[0.0; 7]; layout.len()],
+            layout,
         }
     }
 

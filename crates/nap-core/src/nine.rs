@@ -53,21 +53,44 @@
 //! mm/s^2) gives the same rad/s^2.
 
 use crate::error_terms::{Arms, Sensor};
+use crate::layout::{Layout, LayoutError, Package};
 use crate::Vec6;
 use thiserror::Error;
 
-/// The nine channel names in [`Sensor::ALL`] order: location (0 origin, 1 on
-/// x, 2 on y, 3 on z) then measuring direction.
-pub const CHANNEL_NAMES: [&str; 9] = [
-    "a0x", "a0y", "a0z", "a1y", "a1z", "a2x", "a2z", "a3x", "a3y",
-];
+/// The nine channel names in [`Sensor::ALL`] order: `a`, the location (0
+/// origin, 1 on x, 2 on y, 3 on z), then the measuring direction; spelled
+/// out from [`Layout::NAP_3222`], the one table of the package's sensors.
+pub const CHANNEL_NAMES: [&str; 9] = {
+    let mut out = [""; 9];
+    let mut i = 0;
+    while i < 9 {
+        out[i] = match std::str::from_utf8(&NAME_BYTES[i]) {
+            Ok(name) => name,
+            Err(_) => panic!("channel names are ASCII"),
+        };
+        i += 1;
+    }
+    out
+};
+
+/// The bytes of [`CHANNEL_NAMES`].
+static NAME_BYTES: [[u8; 3]; 9] = {
+    let mut out = [[0u8; 3]; 9];
+    let mut i = 0;
+    while i < 9 {
+        let (location, direction) = Layout::NAP_3222[i];
+        out[i] = [b'a', b'0' + location as u8, b"xyz"[direction - 1]];
+        i += 1;
+    }
+    out
+};
 
 /// The name of a sensor's channel, e.g. `a2z` for [`Sensor::Y3`].
 pub const fn channel_name(s: Sensor) -> &'static str {
     CHANNEL_NAMES[s.row()]
 }
 
-/// Why nine channels cannot be combined.
+/// Why the channels of a package cannot be combined.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum NineError {
     /// A moment arm is zero, negative or not a number.
@@ -78,15 +101,28 @@ pub enum NineError {
         /// The value given.
         value: f64,
     },
+    /// The layout cannot be used.
+    #[error(transparent)]
+    Layout(LayoutError),
+    /// Not one record per sensor.
+    #[error("the layout {layout} has {expected} sensors, {found} records were given")]
+    Count {
+        /// The layout's name.
+        layout: String,
+        /// Its number of sensors.
+        expected: usize,
+        /// Records given.
+        found: usize,
+    },
     /// Two channels do not hold the same number of samples.
     #[error("channel {channel} has {found} samples, {first} has {expected}")]
     Length {
         /// The channel that disagrees.
-        channel: &'static str,
+        channel: String,
         /// Its number of samples.
         found: usize,
         /// The first channel's name.
-        first: &'static str,
+        first: String,
         /// The first channel's number of samples.
         expected: usize,
     },
@@ -94,7 +130,7 @@ pub enum NineError {
     #[error("channel {channel}, sample {index}: {value} is not a finite number")]
     NonFinite {
         /// The channel.
-        channel: &'static str,
+        channel: String,
         /// The sample's index (0-based).
         index: usize,
         /// The value.
@@ -102,81 +138,94 @@ pub enum NineError {
     },
 }
 
-/// The combination of A1-17..A1-19 and Appendix A3 for one package: its
-/// three moment arms, checked.
-#[derive(Debug, Clone, Copy, PartialEq)]
+impl From<LayoutError> for NineError {
+    fn from(e: LayoutError) -> NineError {
+        match e {
+            LayoutError::BadArm { location, value } => NineError::BadArm { location, value },
+            e => NineError::Layout(e),
+        }
+    }
+}
+
+/// The combination of a package's readings into its six outputs: for the
+/// 3-2-2-2 A1-17..A1-19 and Appendix A3 with its three moment arms,
+/// checked; for another layout its own ([`crate::layout`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Nine {
-    arms: Arms,
+    package: Package,
 }
 
 impl Nine {
-    /// The combination for arms `rho_1, rho_2, rho_3` (inches), each finite
-    /// and > 0.
+    /// The 3-2-2-2 combination for arms `rho_1, rho_2, rho_3` (inches),
+    /// each finite and > 0.
     pub fn new(arms: Arms) -> Result<Nine, NineError> {
-        for (i, &value) in arms.0.iter().enumerate() {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(NineError::BadArm {
-                    location: i + 1,
-                    value,
-                });
-            }
-        }
-        Ok(Nine { arms })
+        Ok(Nine {
+            package: Package::nap_3222(arms)?,
+        })
+    }
+
+    /// The combination of any package.
+    pub fn of(package: Package) -> Nine {
+        Nine { package }
     }
 
     /// The arms.
     pub fn arms(&self) -> Arms {
-        self.arms
+        self.package.arms()
+    }
+
+    /// The package.
+    pub fn package(&self) -> &Package {
+        &self.package
     }
 
     /// The six outputs (angular x, y, z in rad/s^2, then linear x, y, z in
-    /// the channels' unit) of one sample of the nine channels, `q` indexed by
-    /// [`Sensor::row`] (the order of [`CHANNEL_NAMES`]).
+    /// the channels' unit) of one sample of the readings, `q` in the
+    /// layout's order (for the 3-2-2-2 [`Sensor::row`], the order of
+    /// [`CHANNEL_NAMES`]).
     #[inline]
-    pub fn combine(&self, q: &[f64; 9]) -> Vec6 {
-        let g = |s: Sensor| q[s.row()];
-        let (r1, r2, r3) = (self.arms.of(1), self.arms.of(2), self.arms.of(3));
-        // Each difference is a sensor minus its origin twin of the same
-        // direction, divided by twice the arm of the sensor's own location.
-        let a0 = (g(Sensor::O1), g(Sensor::O2), g(Sensor::O3));
-        Vec6::new(
-            // A1-17: (a2z - a0z)/2rho2 - (a3y - a0y)/2rho3.
-            (g(Sensor::Y3) - a0.2) / (2.0 * r2) - (g(Sensor::Z2) - a0.1) / (2.0 * r3),
-            // A1-18: (a3x - a0x)/2rho3 - (a1z - a0z)/2rho1.
-            (g(Sensor::Z1) - a0.0) / (2.0 * r3) - (g(Sensor::X3) - a0.2) / (2.0 * r1),
-            // A1-19: (a1y - a0y)/2rho1 - (a2x - a0x)/2rho2.
-            (g(Sensor::X2) - a0.1) / (2.0 * r1) - (g(Sensor::Y1) - a0.0) / (2.0 * r2),
-            // Appendix A3: the linear outputs are the origin sensors.
-            a0.0,
-            a0.1,
-            a0.2,
-        )
+    pub fn combine(&self, q: &[f64]) -> Vec6 {
+        self.package.combine(q)
     }
 
-    /// [`Nine::combine`] of every sample of nine equally long records, given
-    /// in [`CHANNEL_NAMES`] order. Records of different lengths, or a value
-    /// that is not finite, are an error naming the channel.
-    pub fn combine_records(&self, channels: [&[f64]; 9]) -> Result<Vec<Vec6>, NineError> {
+    /// [`Nine::combine`] of every sample of equally long records, one per
+    /// sensor in the layout's order. Records of different lengths, or a
+    /// value that is not finite, are an error naming the channel.
+    pub fn combine_records(&self, channels: &[&[f64]]) -> Result<Vec<Vec6>, NineError> {
+        let names = self.package.layout().channels();
+        if channels.len() != names.len() {
+            return Err(NineError::Count {
+                layout: self.package.layout().name().to_string(),
+                expected: names.len(),
+                found: channels.len(),
+            });
+        }
         let n = channels[0].len();
-        for (s, c) in Sensor::ALL.iter().zip(&channels) {
+        for (name, c) in names.iter().zip(channels) {
             if c.len() != n {
                 return Err(NineError::Length {
-                    channel: channel_name(*s),
+                    channel: name.to_string(),
                     found: c.len(),
-                    first: CHANNEL_NAMES[0],
+                    first: names[0].to_string(),
                     expected: n,
                 });
             }
             if let Some(index) = c.iter().position(|v| !v.is_finite()) {
                 return Err(NineError::NonFinite {
-                    channel: channel_name(*s),
+                    channel: name.to_string(),
                     index,
                     value: c[index],
                 });
             }
         }
+        let mut q = vec![0.0; channels.len()];
         Ok((0..n)
-            .map(|k| self.combine(&std::array::from_fn(|s| channels[s][k])))
+            .map(|k| {
+                for (slot, c) in q.iter_mut().zip(channels) {
+                    *slot = c[k];
+                }
+                self.combine(&q)
+            })
             .collect())
     }
 }
@@ -184,6 +233,11 @@ impl Nine {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_names_are_the_layout_channels() {
+        assert_eq!(Layout::nap_3222().channels(), CHANNEL_NAMES);
+    }
 
     #[test]
     fn names_follow_the_sensor_order() {
@@ -239,18 +293,26 @@ mod tests {
         let a = [1.0, 2.0];
         let b = [1.0];
         let mut ch = [&a[..]; 9];
-        assert_eq!(nine.combine_records(ch).unwrap().len(), 2);
+        assert_eq!(nine.combine_records(&ch).unwrap().len(), 2);
         ch[6] = &b;
         assert_eq!(
-            nine.combine_records(ch).unwrap_err().to_string(),
+            nine.combine_records(&ch).unwrap_err().to_string(),
             "channel a2z has 1 samples, a0x has 2"
         );
         let c = [1.0, f64::NAN];
         ch[6] = &c;
         assert_eq!(
-            nine.combine_records(ch).unwrap_err().to_string(),
+            nine.combine_records(&ch).unwrap_err().to_string(),
             "channel a2z, sample 1: NaN is not a finite number"
         );
-        assert!(nine.combine_records([&[][..]; 9]).unwrap().is_empty());
+        assert!(nine.combine_records(&[&[][..]; 9]).unwrap().is_empty());
+        assert!(matches!(
+            nine.combine_records(&ch[..8]),
+            Err(NineError::Count {
+                expected: 9,
+                found: 8,
+                ..
+            })
+        ));
     }
 }

@@ -1,6 +1,6 @@
-//! What the nine accelerometers of a real package report on a rigid body in
-//! a known motion: the forward model the simulations (the example test
-//! series, `testdata/series`) and the tests put through the toolchain.
+//! What the sensors of a real package report on a rigid body in a known
+//! motion: the forward model the simulations (the example test series,
+//! `testdata/series`) and the tests put through the toolchain.
 //!
 //! Two steps, both from Appendix A1 of the report:
 //!
@@ -8,73 +8,101 @@
 //!    rigid body whose origin accelerates at `a_0`, turning at `w` with
 //!    angular acceleration `wdot`, accelerates at
 //!    `a_P = a_0 + wdot x r + w x (w x r)`. Each sensor sits at its *true*
-//!    position: the nominal one (the origin, or `rho_i` along axis `i`) plus
-//!    its location error `S_ij1, S_ij2, S_ij3`.
-//! 2. **Sensor model** (A1-23..A1-25): the sensor at location `i` measuring
-//!    along `j` reports `E_ij0 + a_j + E_ij1 a_x + E_ij2 a_y + E_ij3 a_z`:
-//!    its bias, the component along its axis, and its scale-factor
-//!    (`k = j`) and cross-axis (`k != j`) sensitivities to the components of
-//!    the acceleration at the sensor.
+//!    position: its nominal one in the layout (for the 3-2-2-2 the origin,
+//!    or `rho_i` along axis `i`) plus its location error `S_ij1, S_ij2,
+//!    S_ij3`.
+//! 2. **Sensor model** (A1-23..A1-25): the sensor with sensitive axis `u`
+//!    reports `E_ij0 + (u + e) . a` with `e = (E_ij1, E_ij2, E_ij3)`: its
+//!    bias, the component along its axis, and its scale-factor and
+//!    cross-axis sensitivities to the components of the acceleration at the
+//!    sensor. For the report's sensors `u` is a coordinate axis `j`, and this
+//!    is `E_ij0 + a_j + E_ij1 a_x + E_ij2 a_y + E_ij3 a_z`. An angular-rate
+//!    sensor reports `E_0 + (u + e) . w` wherever it sits.
 //!
 //! Nothing is linearised: products of location errors with sensitivities,
 //! and the centripetal terms at any angular velocity, are all kept. The
 //! laboratory model with `Model::Exact` coefficients is the same thing
-//! written in the 78 coefficients, so that [`crate::nine::Nine::combine`]
-//! of these outputs equals `SystemMatrices::measure` to rounding (checked in
-//! `tests/sensors.rs` against the independent simulation of the test
-//! helpers).
+//! written in the 78 coefficients, so that the package's combination
+//! (`layout::Package::combine`) of these outputs equals
+//! `SystemMatrices::measure` to rounding (checked in `tests/sensors.rs`
+//! against the independent simulation of the test helpers).
 //!
 //! Units: in/s^2, rad/s^2, rad/s, inches, as everywhere in the crate.
 
-use crate::coefficients::nominal_position;
 use crate::error_terms::{ErrorTerms, Sensor};
+pub use crate::kinematics::point_acceleration;
+use crate::layout::SensorKind;
 use crate::Vec3;
 
-/// Where sensor `s` of the package `terms` really is: its nominal position
-/// plus its location error (inches, package axes).
+/// Where sensor `row` (the layout's order) of the package `terms` really
+/// is: its nominal position plus its location error (inches, package axes).
+pub fn position_of(terms: &ErrorTerms, row: usize) -> Vec3 {
+    let r = &terms.rows[row];
+    terms.layout.sensors()[row].position(&terms.arms) + Vec3::new(r[4], r[5], r[6])
+}
+
+/// [`position_of`] a 3-2-2-2 sensor.
 pub fn sensor_position(terms: &ErrorTerms, s: Sensor) -> Vec3 {
-    let error = Vec3::new(
-        terms.location_error(s, 1),
-        terms.location_error(s, 2),
-        terms.location_error(s, 3),
-    );
-    nominal_position(&terms.arms, s.location()) + error
+    position_of(terms, s.row())
 }
 
-/// The acceleration of the point `r` of a rigid body (A1-13):
-/// `a_0 + wdot x r + w x (w x r)`.
+/// What sensor `row` reports when the quantity it senses is `a` (the
+/// acceleration at its position, or the angular velocity for a rate
+/// sensor): bias plus its axis's component plus the sensitivities.
 #[inline]
-pub fn point_acceleration(a0: &Vec3, wdot: &Vec3, w: &Vec3, r: &Vec3) -> Vec3 {
-    a0 + wdot.cross(r) + w.cross(&w.cross(r))
+pub fn reading_of(terms: &ErrorTerms, row: usize, a: &Vec3) -> f64 {
+    let r = &terms.rows[row];
+    let axis = &terms.layout.sensors()[row].axis;
+    match terms.layout.sensors()[row].direction() {
+        // A coordinate axis: its component taken as is (not multiplied by
+        // 1 and added to two zeros), as the report's sensor model writes it.
+        Some(j) => {
+            let mut q = r[0] + a[j - 1];
+            for k in 1..=3 {
+                q += r[k] * a[k - 1];
+            }
+            q
+        }
+        None => {
+            let mut q = r[0] + axis.dot(a);
+            for k in 1..=3 {
+                q += r[k] * a[k - 1];
+            }
+            q
+        }
+    }
 }
 
-/// What sensor `s` reports when the acceleration at its position is `a`
-/// (A1-23..A1-25): bias plus its axis's component plus the sensitivities.
+/// What 3-2-2-2 sensor `s` reports when the acceleration at its position is
+/// `a` (A1-23..A1-25).
 #[inline]
 pub fn sensor_reading(terms: &ErrorTerms, s: Sensor, a: &Vec3) -> f64 {
-    let j = s.direction();
-    let mut q = terms.bias(s) + a[j - 1];
-    for k in 1..=3 {
-        q += terms.sensitivity(s, k) * a[k - 1];
-    }
-    q
+    reading_of(terms, s.row(), a)
 }
 
-/// What sensor `s` reports for the motion `(a0, wdot, w)`.
+/// What sensor `row` reports for the motion `(a0, wdot, w)`.
+pub fn output_of(terms: &ErrorTerms, row: usize, a0: &Vec3, wdot: &Vec3, w: &Vec3) -> f64 {
+    match terms.layout.sensors()[row].kind {
+        SensorKind::Accelerometer => {
+            let r = position_of(terms, row);
+            reading_of(terms, row, &point_acceleration(a0, wdot, w, &r))
+        }
+        SensorKind::Rate => reading_of(terms, row, w),
+    }
+}
+
+/// What 3-2-2-2 sensor `s` reports for the motion `(a0, wdot, w)`.
 pub fn sensor_output(terms: &ErrorTerms, s: Sensor, a0: &Vec3, wdot: &Vec3, w: &Vec3) -> f64 {
-    let r = sensor_position(terms, s);
-    sensor_reading(terms, s, &point_acceleration(a0, wdot, w, &r))
+    output_of(terms, s.row(), a0, wdot, w)
 }
 
-/// The nine outputs for the motion `(a0, wdot, w)`, indexed by
-/// [`Sensor::row`] (the order of `nine::CHANNEL_NAMES`: a0x a0y a0z a1y a1z
-/// a2x a2z a3x a3y).
-pub fn sensor_outputs(terms: &ErrorTerms, a0: &Vec3, wdot: &Vec3, w: &Vec3) -> [f64; 9] {
-    let mut out = [0.0; 9];
-    for s in Sensor::ALL {
-        out[s.row()] = sensor_output(terms, s, a0, wdot, w);
-    }
-    out
+/// Every sensor's output for the motion `(a0, wdot, w)`, in the layout's
+/// order (for the 3-2-2-2 that of `nine::CHANNEL_NAMES`: a0x a0y a0z a1y
+/// a1z a2x a2z a3x a3y).
+pub fn sensor_outputs(terms: &ErrorTerms, a0: &Vec3, wdot: &Vec3, w: &Vec3) -> Vec<f64> {
+    (0..terms.layout.len())
+        .map(|row| output_of(terms, row, a0, wdot, w))
+        .collect()
 }
 
 #[cfg(test)]

@@ -55,6 +55,7 @@ use crate::coefficients::{coefficient_rows, Channel, Coefficients, Model, PER_CH
 use crate::constants::G;
 use crate::dual::{Dual, HyperDual, Real};
 use crate::error_terms::{Arms, ErrorTerms, Sensor};
+use crate::layout::{Layout, Package};
 use nalgebra::DMatrix;
 use thiserror::Error;
 
@@ -62,14 +63,15 @@ use thiserror::Error;
 /// users need not name nalgebra.
 pub type DynMatrix = DMatrix<f64>;
 
-/// Number of error terms: nine sensors of seven terms.
+/// Number of error terms of the 3-2-2-2 package: nine sensors of seven
+/// terms. A package of another layout has [`PER_SENSOR`] per sensor.
 pub const ERROR_TERMS: usize = 63;
 
 /// Number of system coefficients: six channels of [`PER_CHANNEL`].
 pub const COEFFICIENTS: usize = 6 * PER_CHANNEL;
 
 /// Error terms per sensor: bias, three sensitivities, three location errors.
-const PER_SENSOR: usize = 7;
+pub const PER_SENSOR: usize = 7;
 
 /// Largest asymmetry `|c_ij - c_ji|`, relative to `sqrt(c_ii c_jj)`, that a
 /// covariance may show (rounding of a matrix computed unsymmetrically by
@@ -103,6 +105,22 @@ pub enum UncertaintyError {
         location: usize,
         /// The value given.
         value: f64,
+    },
+    /// A sensor's axis is not a coordinate axis: its sensitivities'
+    /// sigmas, which are given for the axis and the two across it, do not
+    /// fall on the error file's x, y, z columns.
+    #[error("sensor {sensor}: naptol's tolerances need a sensitive axis along x, y or z")]
+    OffAxis {
+        /// The sensor's label.
+        sensor: String,
+    },
+    /// The tolerances do not have one entry per sensor of the layout.
+    #[error("the tolerances name {found} sensors, the layout has {expected}")]
+    SensorCount {
+        /// Entries given.
+        found: usize,
+        /// Sensors of the layout.
+        expected: usize,
     },
     /// A nominal error term is NaN or infinite.
     #[error("the nominal error term {name} is not a finite number ({value})")]
@@ -195,19 +213,33 @@ pub fn unflatten(v: &[f64; COEFFICIENTS]) -> Coefficients {
     }
 }
 
-/// The name of error term `i` in the order of an error file read row by row
-/// (`E010 E011 E012 E013 S011 S012 S013 E020 ...`; Appendix B Figure 2-2's
-/// names), `None` past the end.
+/// The name of error term `i` of the 3-2-2-2 package in the order of an
+/// error file read row by row (`E010 E011 E012 E013 S011 S012 S013 E020
+/// ...`; Appendix B Figure 2-2's names), `None` past the end.
 pub fn error_term_name(i: usize) -> Option<String> {
-    let s = Sensor::ALL.get(i / PER_SENSOR)?;
-    let col = i % PER_SENSOR;
+    (i < ERROR_TERMS).then(|| term_name(&Sensor::ALL[i / PER_SENSOR].label(), i % PER_SENSOR))
+}
+
+/// The name of error term `i` of a package of `layout` (its sensors' rows
+/// read in order): `E<label><k>` and `S<label><k>` as in Figure 2-2 for a
+/// two-digit label, `<label>:E<k>` / `<label>:S<k>` for any other.
+pub fn error_term_name_of(layout: &Layout, i: usize) -> Option<String> {
+    let s = layout.sensors().get(i / PER_SENSOR)?;
+    Some(term_name(&s.label, i % PER_SENSOR))
+}
+
+fn term_name(label: &str, col: usize) -> String {
     let (letter, k) = if col < 4 { ('E', col) } else { ('S', col - 3) };
-    Some(format!("{letter}{}{}{k}", s.location(), s.direction()))
+    if label.len() == 2 && label.bytes().all(|b| b.is_ascii_digit()) {
+        format!("{letter}{label}{k}")
+    } else {
+        format!("{label}:{letter}{k}")
+    }
 }
 
 /// The error terms of a set in flat order (the error file read row by row).
-pub fn error_term_values(t: &ErrorTerms) -> [f64; ERROR_TERMS] {
-    std::array::from_fn(|i| t.rows[i / PER_SENSOR][i % PER_SENSOR])
+pub fn error_term_values(t: &ErrorTerms) -> Vec<f64> {
+    t.rows.iter().flatten().copied().collect()
 }
 
 /// Standard deviations of one sensor's errors (Appendix A, A-61..A-63, and
@@ -264,24 +296,37 @@ impl SensorTolerance {
 /// nominal error terms (with the arms) about which the errors vary.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tolerances {
-    /// Per sensor, in [`Sensor::ALL`] order.
-    pub sensors: [SensorTolerance; 9],
+    /// Per sensor, in the layout's order ([`Sensor::ALL`] for the
+    /// 3-2-2-2).
+    pub sensors: Vec<SensorTolerance>,
     /// The nominal package (its `arms` are the arms of the propagation; its
     /// run header is not used).
     pub nominal: ErrorTerms,
 }
 
 impl Tolerances {
-    /// The same tolerance on every sensor of a perfect package with `arms`.
+    /// The same tolerance on every sensor of a perfect 3-2-2-2 package with
+    /// `arms`.
     pub fn uniform(t: SensorTolerance, arms: Arms) -> Tolerances {
-        Tolerances::per_sensor([t; 9], arms)
+        Tolerances::uniform_of(Layout::nap_3222(), t, arms)
     }
 
-    /// A tolerance per sensor ([`Sensor::ALL`] order) on a perfect package.
-    pub fn per_sensor(sensors: [SensorTolerance; 9], arms: Arms) -> Tolerances {
-        let mut nominal = ErrorTerms::perfect(1.0);
-        nominal.arms = arms;
-        Tolerances { sensors, nominal }
+    /// The same tolerance on every sensor of a perfect package of `layout`.
+    pub fn uniform_of(layout: Layout, t: SensorTolerance, arms: Arms) -> Tolerances {
+        let sensors = vec![t; layout.len()];
+        Tolerances {
+            sensors,
+            nominal: ErrorTerms::perfect_of(layout, arms),
+        }
+    }
+
+    /// A tolerance per sensor ([`Sensor::ALL`] order) on a perfect 3-2-2-2
+    /// package.
+    pub fn per_sensor(sensors: impl Into<Vec<SensorTolerance>>, arms: Arms) -> Tolerances {
+        Tolerances {
+            sensors: sensors.into(),
+            nominal: ErrorTerms::perfect_of(Layout::nap_3222(), arms),
+        }
     }
 
     /// The same tolerances about a nominal error-term set (e.g. a package's
@@ -292,14 +337,31 @@ impl Tolerances {
     }
 
     /// Checks every sigma (finite, >= 0), arm (finite, > 0) and nominal
-    /// term (finite).
+    /// term (finite), one tolerance per sensor, each accelerometer's axis
+    /// a coordinate axis.
     pub fn validate(&self) -> Result<(), UncertaintyError> {
+        let layout = &self.nominal.layout;
         for (location, &value) in (1..).zip(self.nominal.arms.0.iter()) {
-            if !(value.is_finite() && value > 0.0) {
+            let used =
+                layout.is_nap_3222() || layout.sensors().iter().any(|s| s.arm == Some(location));
+            if used && !(value.is_finite() && value > 0.0) {
                 return Err(UncertaintyError::BadArm { location, value });
             }
         }
-        for (s, t) in Sensor::ALL.iter().zip(&self.sensors) {
+        if self.sensors.len() != layout.len() {
+            return Err(UncertaintyError::SensorCount {
+                found: self.sensors.len(),
+                expected: layout.len(),
+            });
+        }
+        for s in layout.sensors() {
+            if s.direction().is_none() {
+                return Err(UncertaintyError::OffAxis {
+                    sensor: s.label.clone(),
+                });
+            }
+        }
+        for (s, t) in layout.sensors().iter().zip(&self.sensors) {
             for (what, value) in [
                 ("bias", t.bias_g),
                 ("scale-factor", t.scale),
@@ -309,7 +371,7 @@ impl Tolerances {
             ] {
                 if !(value.is_finite() && value >= 0.0) {
                     return Err(UncertaintyError::BadTolerance {
-                        sensor: s.label(),
+                        sensor: s.label.clone(),
                         what,
                         value,
                     });
@@ -319,7 +381,7 @@ impl Tolerances {
         for (i, &value) in error_term_values(&self.nominal).iter().enumerate() {
             if !value.is_finite() {
                 return Err(UncertaintyError::NonFiniteNominal {
-                    name: error_term_name(i).unwrap_or_default(),
+                    name: error_term_name_of(layout, i).unwrap_or_default(),
                     value,
                 });
             }
@@ -327,20 +389,25 @@ impl Tolerances {
         Ok(())
     }
 
-    /// The standard deviations of the 63 error terms in flat order
-    /// ([`error_term_name`]), in the error file's units (biases in/s^2,
-    /// sensitivities dimensionless, locations inches).
-    pub fn sigmas(&self) -> [f64; ERROR_TERMS] {
-        std::array::from_fn(|i| {
-            let s = Sensor::ALL[i / PER_SENSOR];
-            self.sensors[s.row()].sigma(s.direction(), i % PER_SENSOR)
-        })
+    /// The standard deviations of the error terms in flat order
+    /// ([`error_term_name_of`]), in the error file's units (biases in/s^2,
+    /// sensitivities dimensionless, locations inches). Checked by
+    /// [`Tolerances::validate`] first (a sensor off the coordinate axes
+    /// gets the scale-factor sigma on its x column).
+    pub fn sigmas(&self) -> Vec<f64> {
+        let sensors = self.nominal.layout.sensors();
+        (0..sensors.len() * PER_SENSOR)
+            .map(|i| {
+                let s = &sensors[i / PER_SENSOR];
+                self.sensors[i / PER_SENSOR].sigma(s.direction().unwrap_or(1), i % PER_SENSOR)
+            })
+            .collect()
     }
 
     /// One package drawn from the tolerances: every term the nominal plus
     /// its sigma times a standard normal from `rng`, drawn in flat order (63
-    /// normals per package, also for a zero sigma, so that the stream does
-    /// not depend on which sigmas are zero).
+    /// normals per 3-2-2-2 package, seven per sensor, also for a zero sigma,
+    /// so that the stream does not depend on which sigmas are zero).
     pub fn draw(&self, rng: &mut Normal) -> ErrorTerms {
         let sigma = self.sigmas();
         let mut t = self.nominal.clone();
@@ -354,24 +421,32 @@ impl Tolerances {
 /// The model evaluated at `nominal` over scalar `T`, each error term made
 /// from its nominal value and flat index by `seed`.
 fn evaluate<T: Real>(
+    package: &Package,
     nominal: &ErrorTerms,
     model: Model,
     seed: impl Fn(usize, f64) -> T,
 ) -> [[T; PER_CHANNEL]; 6] {
-    let rows: [[T; PER_SENSOR]; 9] = std::array::from_fn(|s| {
-        std::array::from_fn(|c| seed(s * PER_SENSOR + c, nominal.rows[s][c]))
-    });
-    coefficient_rows(&rows, &nominal.arms, model)
+    let rows: Vec<[T; PER_SENSOR]> = (0..nominal.rows.len())
+        .map(|s| std::array::from_fn(|c| seed(s * PER_SENSOR + c, nominal.rows[s][c])))
+        .collect();
+    coefficient_rows(package, &rows, model)
 }
 
-/// The exact Jacobian (78 x 63) of the coefficients at `terms`:
+/// The number of error terms of a set.
+fn term_count(terms: &ErrorTerms) -> usize {
+    terms.rows.len() * PER_SENSOR
+}
+
+/// The exact Jacobian (78 x 63 for the 3-2-2-2; 78 x 7N) of the coefficients at `terms`:
 /// `J[(a, i)] = d coefficient_a / d error_term_i`, flat orders
 /// ([`coefficient_name`], [`error_term_name`]). One forward-mode dual
 /// evaluation of the model per error term.
 pub fn jacobian(terms: &ErrorTerms, model: Model) -> DMatrix<f64> {
-    let mut j = DMatrix::zeros(COEFFICIENTS, ERROR_TERMS);
-    for i in 0..ERROR_TERMS {
-        let d = evaluate(terms, model, |n, v| {
+    let n_terms = term_count(terms);
+    let package = terms.layout.bind(&terms.arms);
+    let mut j = DMatrix::zeros(COEFFICIENTS, n_terms);
+    for i in 0..n_terms {
+        let d = evaluate(&package, terms, model, |n, v| {
             if n == i {
                 Dual::variable(v)
             } else {
@@ -386,14 +461,16 @@ pub fn jacobian(terms: &ErrorTerms, model: Model) -> DMatrix<f64> {
 }
 
 /// The exact Hessians of the 78 coefficients at `terms`: element `a` is the
-/// 63 x 63 matrix `d2 coefficient_a / d error_term_i d error_term_j`. The
+/// 63 x 63 (7N x 7N) matrix `d2 coefficient_a / d error_term_i d error_term_j`. The
 /// model is quadratic, so they do not depend on `terms`. One hyper-dual
 /// evaluation per pair `i <= j`.
 pub fn hessians(terms: &ErrorTerms, model: Model) -> Vec<DMatrix<f64>> {
-    let mut h = vec![DMatrix::zeros(ERROR_TERMS, ERROR_TERMS); COEFFICIENTS];
-    for i in 0..ERROR_TERMS {
-        for j in i..ERROR_TERMS {
-            let d = evaluate(terms, model, |n, v| HyperDual {
+    let n_terms = term_count(terms);
+    let package = terms.layout.bind(&terms.arms);
+    let mut h = vec![DMatrix::zeros(n_terms, n_terms); COEFFICIENTS];
+    for i in 0..n_terms {
+        for j in i..n_terms {
+            let d = evaluate(&package, terms, model, |n, v| HyperDual {
                 re: v,
                 e1: if n == i { 1.0 } else { 0.0 },
                 e2: if n == j { 1.0 } else { 0.0 },
@@ -550,13 +627,14 @@ pub fn second_order(
     let h = hessians(&tol.nominal, model);
     // With M_a = diag(sigma) H_a diag(sigma) flattened into row a of `m`,
     // tr(H_a S H_b S) = sum_kl M_a[k,l] M_b[k,l] = (m m^T)_ab.
-    let mut m = DMatrix::zeros(COEFFICIENTS, ERROR_TERMS * ERROR_TERMS);
+    let n = sigma.len();
+    let mut m = DMatrix::zeros(COEFFICIENTS, n * n);
     let mut mean = flatten(&Coefficients::from_error_terms(&tol.nominal, model));
     for (a, ha) in h.iter().enumerate() {
-        for k in 0..ERROR_TERMS {
+        for k in 0..n {
             mean[a] += 0.5 * ha[(k, k)] * sigma[k] * sigma[k];
-            for l in 0..ERROR_TERMS {
-                m[(a, k * ERROR_TERMS + l)] = ha[(k, l)] * sigma[k] * sigma[l];
+            for l in 0..n {
+                m[(a, k * n + l)] = ha[(k, l)] * sigma[k] * sigma[l];
             }
         }
     }
@@ -687,6 +765,15 @@ impl CoefficientSampler {
     pub fn new(c: &CoefficientCovariance) -> Result<CoefficientSampler, UncertaintyError> {
         let spread: Vec<usize> = (0..COEFFICIENTS).filter(|&i| c.cov[(i, i)] > 0.0).collect();
         let n = spread.len();
+        if n == 0 {
+            // Nothing spreads: every draw is the mean (an all-zero
+            // covariance, as naptol writes for zero tolerances).
+            return Ok(CoefficientSampler {
+                mean: flatten(&c.mean),
+                spread,
+                transform: DMatrix::zeros(0, 0),
+            });
+        }
         let sd: Vec<f64> = spread.iter().map(|&i| c.cov[(i, i)].sqrt()).collect();
         let corr = DMatrix::from_fn(n, n, |a, b| c.cov[(spread[a], spread[b])] / (sd[a] * sd[b]));
         let eig = corr.symmetric_eigen();

@@ -482,7 +482,7 @@ fn tolerances() -> Tolerances {
 }
 
 /// The standard deviation a linear formula gives for independent terms.
-fn propagated(f: &Linear, sigma: &[f64; ERROR_TERMS]) -> f64 {
+fn propagated(f: &Linear, sigma: &[f64]) -> f64 {
     f.grad
         .iter()
         .zip(sigma)
@@ -578,7 +578,7 @@ fn appendix_a_standard_deviations() {
 fn table(
     by_formula: &[f64; 13],
     printed: &[Linear],
-    sigma: &[f64; ERROR_TERMS],
+    sigma: &[f64],
     fo: &nap_core::uncertainty::CoefficientCovariance,
     so: &nap_core::uncertainty::CoefficientCovariance,
     mc: &nap_core::uncertainty::MonteCarlo,

@@ -148,6 +148,16 @@ pub enum ParseError {
         /// How many the line holds.
         found: usize,
     },
+    /// The error-term header of another layout with the wrong count.
+    #[error("expected {expected} for layout {layout}, found {found} numbers")]
+    LayoutHeaderCount {
+        /// The layout's name.
+        layout: String,
+        /// What its header holds (`4 numbers (STIME, DTIME, FTIME, R)`).
+        expected: String,
+        /// How many the line holds.
+        found: usize,
+    },
     /// A value that must be positive is not.
     #[error("expected {what} > 0, found {}", Short(*value))]
     NotPositive {

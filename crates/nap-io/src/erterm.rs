@@ -16,15 +16,52 @@
 //! and `--end`, so any finite values are accepted, except that DTIME must be
 //! positive (a default step of zero or less could never make a run) and
 //! FTIME not before STIME (a run that ends before it starts).
+//!
+//! **Other layouts** ([`read_error_terms_for`]): the same seven columns, one
+//! row per sensor in the layout's order; the header gives STIME, DTIME,
+//! FTIME and then the layout's arms: for 3-3-3 one radius, for 3-2-1 one R
+//! or the two arms on x and y, for a layout file none (its positions are
+//! fixed). docs/FORMATS.md has the rows of each layout.
 
 use crate::error::{FormatError, ParseError};
 use crate::numbers::{parse_numbers_into, parse_row, write_row, LineReader};
 use crate::output::{display_name, open_input};
-use nap_core::{Arms, ErrorTerms, Sensor};
+use nap_core::layout::Builtin;
+use nap_core::{Arms, ErrorTerms, Layout};
 use std::io::{self, BufRead, Write};
 
-/// Number of error rows (one per sensor).
-const ROWS: usize = 9;
+/// The header's arms as a layout takes them, from the `n` numbers after
+/// STIME, DTIME, FTIME; `None` if the layout takes no such count.
+fn arms_of(layout: &Layout, h: &[f64], n: usize) -> Option<(Arms, [&'static str; 3])> {
+    if !layout.arm_counts().contains(&n) {
+        return None;
+    }
+    Some(match (layout.builtin_kind(), n) {
+        (_, 0) => (Arms::equal(1.0), ["R"; 3]),
+        (Some(Builtin::Six321), 2) => (Arms([h[3], h[4], h[4]]), ["R1", "R2", "R2"]),
+        (_, 1) => (Arms::equal(h[3]), ["R"; 3]),
+        _ => (Arms([h[3], h[4], h[5]]), ["R1", "R2", "R3"]),
+    })
+}
+
+/// The header a layout takes, for messages.
+fn header_words(layout: &Layout) -> String {
+    let forms: Vec<String> = layout
+        .arm_counts()
+        .iter()
+        .map(|&n| {
+            let arms = match (layout.builtin_kind(), n) {
+                (_, 0) => "",
+                (Some(Builtin::Coplanar333), _) => ", R (the radius)",
+                (_, 1) => ", R",
+                (_, 2) => ", R1, R2",
+                _ => ", R1, R2, R3",
+            };
+            format!("{} (STIME, DTIME, FTIME{arms})", 3 + n)
+        })
+        .collect();
+    forms.join(" or ")
+}
 
 /// Reads an error-term file.
 ///
@@ -34,22 +71,40 @@ const ROWS: usize = 9;
 /// assert_eq!(e.arms.0, [1.5; 3]);
 /// ```
 pub fn read_error_terms(r: impl BufRead, name: &str) -> Result<ErrorTerms, FormatError> {
-    let mut lines = LineReader::new(r, name);
+    read_error_terms_for(r, name, &Layout::nap_3222())
+}
 
+/// Reads an error-term file of a package of `layout` (module docs).
+pub fn read_error_terms_for(
+    r: impl BufRead,
+    name: &str,
+    layout: &Layout,
+) -> Result<ErrorTerms, FormatError> {
+    let mut lines = LineReader::new(r, name);
+    let nap = layout.is_nap_3222();
     if !lines.next_data_line()? {
-        return Err(lines.error(ParseError::UnexpectedEof {
-            expected: "the header line STIME, DTIME, FTIME, R".into(),
-        }));
+        let expected = if nap {
+            "the header line STIME, DTIME, FTIME, R".to_string()
+        } else {
+            format!("the header line of {}", header_words(layout))
+        };
+        return Err(lines.error(ParseError::UnexpectedEof { expected }));
     }
     let mut h = [0.0; 6];
     let n = parse_numbers_into(lines.text(), &mut h).map_err(|k| lines.error(k))?;
-    let arms = match n {
-        4 => Arms::equal(h[3]),
-        6 => Arms([h[3], h[4], h[5]]),
-        found => return Err(lines.error(ParseError::HeaderCount { found })),
+    let Some((arms, arm_names)) = n.checked_sub(3).and_then(|k| arms_of(layout, &h, k)) else {
+        return Err(lines.error(if nap {
+            ParseError::HeaderCount { found: n }
+        } else {
+            ParseError::LayoutHeaderCount {
+                layout: layout.name().to_string(),
+                expected: header_words(layout),
+                found: n,
+            }
+        }));
     };
-    let arm_names: [&'static str; 3] = if n == 4 { ["R"; 3] } else { ["R1", "R2", "R3"] };
-    for (what, &value) in arm_names.iter().zip(&arms.0) {
+    let given = n - 3;
+    for (what, &value) in arm_names.iter().zip(&arms.0).take(given) {
         if value <= 0.0 {
             return Err(lines.error(ParseError::NotPositive { what, value }));
         }
@@ -67,49 +122,85 @@ pub fn read_error_terms(r: impl BufRead, name: &str) -> Result<ErrorTerms, Forma
         }));
     }
 
-    let mut rows = [[0.0; 7]; ROWS];
-    for (found, (row, sensor)) in rows.iter_mut().zip(Sensor::ALL).enumerate() {
+    let count = layout.len();
+    let mut rows = vec![[0.0; 7]; count];
+    for (found, (row, sensor)) in rows.iter_mut().zip(layout.sensors()).enumerate() {
         if !lines.next_data_line()? {
             return Err(lines.error(ParseError::MissingRows {
-                expected: ROWS,
+                expected: count,
                 found,
             }));
         }
-        parse_row(lines.text(), row, || row_names(sensor)).map_err(|k| lines.error(k))?;
+        parse_row(lines.text(), row, || row_names(&sensor.label)).map_err(|k| lines.error(k))?;
     }
 
     if lines.next_data_line()? {
-        return Err(lines.error(ParseError::Unexpected {
-            expected: "only comments after the nine error rows".into(),
-            found: "a tenth row".into(),
-        }));
+        let (expected, found) = if nap {
+            (
+                "only comments after the nine error rows".into(),
+                "a tenth row".into(),
+            )
+        } else {
+            (
+                format!(
+                    "only comments after the {count} error rows of layout {}",
+                    layout.name()
+                ),
+                format!("row {}", count + 1),
+            )
+        };
+        return Err(lines.error(ParseError::Unexpected { expected, found }));
     }
     Ok(ErrorTerms {
         stime: h[0],
         dtime: h[1],
         ftime: h[2],
         arms,
+        layout: layout.clone(),
         rows,
     })
 }
 
 /// The names of a sensor's seven values, e.g. `E120 E121 E122 E123 S121
-/// S122 S123`, for messages.
-pub(crate) fn row_names(s: Sensor) -> String {
-    let l = s.label();
-    format!("E{l}0 E{l}1 E{l}2 E{l}3 S{l}1 S{l}2 S{l}3")
+/// S122 S123` (a two-digit label, the report's names), or `a1:E0 ... a1:S3`,
+/// for messages.
+pub(crate) fn row_names(label: &str) -> String {
+    let report = label.len() == 2 && label.bytes().all(|b| b.is_ascii_digit());
+    let name = |letter: char, k: usize| {
+        if report {
+            format!("{letter}{label}{k}")
+        } else {
+            format!("{label}:{letter}{k}")
+        }
+    };
+    [
+        name('E', 0),
+        name('E', 1),
+        name('E', 2),
+        name('E', 3),
+        name('S', 1),
+        name('S', 2),
+        name('S', 3),
+    ]
+    .join(" ")
 }
 
 /// [`read_error_terms`] of a file, `-` being stdin.
 pub fn read_error_terms_path(path: &str) -> Result<ErrorTerms, FormatError> {
+    read_error_terms_path_for(path, &Layout::nap_3222())
+}
+
+/// [`read_error_terms_for`] of a file, `-` being stdin.
+pub fn read_error_terms_path_for(path: &str, layout: &Layout) -> Result<ErrorTerms, FormatError> {
     let name = display_name(path, true);
     let r = open_input(path).map_err(|e| FormatError::io(&name, e))?;
-    read_error_terms(r, &name)
+    read_error_terms_for(r, &name, layout)
 }
 
 /// Writes an error-term file: each comment as a `* ` line, the header (the
-/// 4-value form when the arms are equal, else the 6-value form), then the nine
-/// rows; numbers in shortest round-trip form separated by `, `.
+/// 4-value form when the arms are equal, else the 6-value form; for another
+/// layout its arms, none for a layout file), then the rows; numbers in
+/// shortest round-trip form separated by `, `.
 pub fn write_error_terms<S: AsRef<str>>(
     mut w: impl Write,
     e: &ErrorTerms,
@@ -122,10 +213,19 @@ pub fn write_error_terms<S: AsRef<str>>(
         }
     }
     let a = e.arms.0;
-    if e.arms.is_equal() {
-        write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0]], ", ")?;
-    } else {
-        write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0], a[1], a[2]], ", ")?;
+    match e.layout.builtin_kind() {
+        None => write_row(&mut w, &[e.stime, e.dtime, e.ftime], ", ")?,
+        Some(Builtin::Coplanar333) => write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0]], ", ")?,
+        Some(Builtin::Six321) if a[0] != a[1] => {
+            write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0], a[1]], ", ")?
+        }
+        Some(Builtin::Six321) => write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0]], ", ")?,
+        Some(Builtin::Nap3222) if e.arms.is_equal() => {
+            write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0]], ", ")?
+        }
+        Some(Builtin::Nap3222) => {
+            write_row(&mut w, &[e.stime, e.dtime, e.ftime, a[0], a[1], a[2]], ", ")?
+        }
     }
     for row in &e.rows {
         write_row(&mut w, row, ", ")?;
@@ -341,7 +441,8 @@ mod tests {
                 } else {
                     Arms(arms)
                 },
-                rows,
+                layout: Layout::nap_3222(),
+                rows: rows.to_vec(),
             })
     }
 

@@ -120,13 +120,20 @@ impl ReportHeader {
     /// The header of a run of the package `e` on `grid` (naplab's, and a
     /// calibration campaign's records): the error-term matrix and arms, and
     /// the run's STIME, DTIME, FTIME (its first time, step and last time).
+    /// The report's layout holds the nine rows of a 3-2-2-2 package; for
+    /// another layout's package the rows are left out.
     pub fn of_run(e: &ErrorTerms, grid: &TimeGrid) -> ReportHeader {
         ReportHeader {
             stime: grid.start,
             dtime: grid.dt,
             ftime: grid.t(grid.steps),
             arms: e.arms,
-            rows: Some(e.rows),
+            rows: e
+                .rows
+                .as_slice()
+                .try_into()
+                .ok()
+                .filter(|_| e.layout.is_nap_3222()),
         }
     }
 }
@@ -713,10 +720,13 @@ fn read_report_header<R: BufRead>(lines: &mut LineReader<R>) -> Result<ReportHea
         if !lines.next_data_line()? {
             return Err(eof(
                 lines,
-                &format!("the error-term row {} of the header", row_names(sensor)),
+                &format!(
+                    "the error-term row {} of the header",
+                    row_names(&sensor.label())
+                ),
             ));
         }
-        parse_row(lines.text(), row, || row_names(sensor)).map_err(|k| lines.error(k))?;
+        parse_row(lines.text(), row, || row_names(&sensor.label())).map_err(|k| lines.error(k))?;
     }
     for (a, b) in GROUPS {
         let label = upper_labels(a, b);

@@ -16,14 +16,9 @@
 
 use crate::{TraceSample, Vec3};
 
-/// The acceleration at body vector `r` from the origin whose acceleration is
-/// `a0`, for angular acceleration `wdot` and angular velocity `w`, all in
-/// the same body frame and consistent units (in/s^2, rad/s^2, rad/s and
-/// inches in this toolchain).
-#[inline]
-pub fn point_acceleration(a0: &Vec3, wdot: &Vec3, w: &Vec3, r: &Vec3) -> Vec3 {
-    a0 + wdot.cross(r) + w.cross(&w.cross(r))
-}
+/// The acceleration at body vector `r` (A1-13; one formula for every
+/// caller, in `kinematics`).
+pub use crate::kinematics::point_acceleration;
 
 /// napfld's `--at`: the field sample `s` with its corrected linear
 /// acceleration (`truth[3..6]`, in/s^2) moved from the package origin to

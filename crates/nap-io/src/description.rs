@@ -594,7 +594,7 @@ struct RawCriteria {
 /// type: floating point `1e300`, expected i64` names Rust's types, writes
 /// a large float out in full (301 digits) and a too-large integer as an
 /// `i128`; it becomes `expected a whole number, found 1e300`.
-fn tidy_toml_message(msg: &str) -> String {
+pub(crate) fn tidy_toml_message(msg: &str) -> String {
     let ty = |t: &str| match t {
         "i64" => "a whole number".to_string(),
         "f64" => "a number".to_string(),

@@ -30,6 +30,7 @@ pub mod experimental;
 pub mod input;
 pub mod isomme;
 pub mod kinematics;
+pub mod layout_file;
 pub mod numbers;
 pub mod output;
 pub mod pipeline;

@@ -19,6 +19,7 @@ pub mod calib;
 pub mod coefficients;
 pub mod constants;
 pub mod criteria;
+pub mod dd;
 pub mod decimal;
 pub mod dual;
 pub mod error_terms;

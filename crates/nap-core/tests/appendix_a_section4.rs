@@ -136,7 +136,11 @@ fn blow_up(b: Builtin, axis: usize, dt: f64, seed: u64) -> (Option<f64>, Option<
     let first = |e: &[Vec3]| {
         e.iter()
             .zip(&lab)
-            .find(|(e, s)| !((e.x - s.truth[0]).abs() <= 115_800.0))
+            .find(|(e, s)| {
+                // NaN counts as off.
+                let off = (e.x - s.truth[0]).abs();
+                off.is_nan() || off > 115_800.0
+            })
             .map(|(_, s)| s.time)
     };
     (first(&est), first(&dd))

@@ -289,7 +289,7 @@ pub fn write_criteria(
 ) -> io::Result<()> {
     use nap_core::criteria::SUMMARY_FIELDS;
     writeln!(w, "{CRITERIA_HEADER}")?;
-    let values: Vec<[f64; 18]> = draws.iter().map(|d| d.values()).collect();
+    let values: Vec<[f64; nap_core::criteria::VALUES]> = draws.iter().map(|d| d.values()).collect();
     for (i, (name, v)) in SUMMARY_FIELDS[1..].iter().zip(nominal.values()).enumerate() {
         let column: Vec<f64> = values.iter().map(|d| d[i]).collect();
         let sd = nap_core::bands::sample_sd(&column);

@@ -33,7 +33,7 @@
 use crate::error::{quote, FormatError, ParseError};
 use crate::numbers::{parse_f64, LineReader};
 use crate::output::{display_name, open_input};
-use nap_core::criteria::{Summary, SUMMARY_FIELDS};
+use nap_core::criteria::{Summary, SUMMARY_FIELDS, VALUES};
 use std::io::{self, BufRead, Write};
 
 /// The CSV header row: [`SUMMARY_FIELDS`] joined by commas.
@@ -200,7 +200,7 @@ pub fn read_csv(r: impl BufRead, name: &str) -> Result<Vec<Summary>, FormatError
                 what: header.clone(),
             }));
         }
-        let mut v = [0.0; 18];
+        let mut v = [0.0; VALUES];
         for (i, slot) in v.iter_mut().enumerate() {
             let field = record.get(i + 1).unwrap_or("").trim();
             *slot = if field.is_empty() {
@@ -226,30 +226,10 @@ pub fn read_csv_path(path: &str) -> Result<Vec<Summary>, FormatError> {
     read_csv(r, &name)
 }
 
-/// A summary from its record name and its 18 numbers in
-/// [`SUMMARY_FIELDS`] order (the inverse of `Summary::values`).
-pub fn from_values(record: String, v: &[f64; 18]) -> Summary {
-    Summary {
-        record,
-        hic15: v[0],
-        hic15_t1: v[1],
-        hic15_t2: v[2],
-        hic36: v[3],
-        hic36_t1: v[4],
-        hic36_t2: v[5],
-        a_peak_g: v[6],
-        a_peak_t: v[7],
-        a3ms_g: v[8],
-        wdot_peak: v[9],
-        wdot_peak_t: v[10],
-        w_peak: v[11],
-        w_peak_t: v[12],
-        wx_peak: v[13],
-        wy_peak: v[14],
-        wz_peak: v[15],
-        bric: v[16],
-        damage: v[17],
-    }
+/// A summary from its record name and its numbers in [`SUMMARY_FIELDS`]
+/// order (the inverse of `Summary::values`).
+pub fn from_values(record: String, v: &[f64; VALUES]) -> Summary {
+    Summary::from_values(record, v)
 }
 
 #[cfg(test)]
@@ -258,7 +238,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn summary(record: &str, base: f64) -> Summary {
-        let mut v = [0.0; 18];
+        let mut v = [0.0; VALUES];
         for (i, x) in v.iter_mut().enumerate() {
             *x = base + i as f64 * 0.25;
         }
@@ -394,7 +374,7 @@ mod tests {
                 18),
             record in "[ -~]{0,20}",
         ) {
-            let mut v = [0.0; 18];
+            let mut v = [0.0; VALUES];
             v.copy_from_slice(&vals);
             let s = from_values(record, &v);
             let text = csv(std::slice::from_ref(&s));

@@ -614,7 +614,9 @@ mod tests {
 
     #[test]
     fn the_row_of_a_record_is_found_by_its_name() {
-        let row = |r: &str| nap_io::summary::from_values(r.to_string(), &[1.0; 18]);
+        let row = |r: &str| {
+            nap_io::summary::from_values(r.to_string(), &[1.0; nap_core::criteria::VALUES])
+        };
         let rows = vec![row("a.csv"), row("b")];
         assert_eq!(
             summary_for(&rows, "s.csv", "dir/a.csv").unwrap().record,

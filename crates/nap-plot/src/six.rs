@@ -18,6 +18,7 @@
 //! carries no standard deviation of a norm, and one made up from the
 //! components' would need their correlations, which the file does not hold.
 
+use nap_core::criteria::{COLUMNS, VALUES};
 use std::borrow::Cow;
 
 use crate::model::{Band, Chart, Marker, Page, Rgb, Series, Svg, Window, PALETTE, PANEL_SIZE};
@@ -45,29 +46,18 @@ pub const UNIT_ANGULAR_ACC: &str = "rad/s²";
 /// Unit of angular velocity.
 pub const UNIT_ANGULAR_VEL: &str = "rad/s";
 
-/// The columns of napinj's summary row (DESIGN.md) with their units, as the
-/// HTML table heads them; "" for a number without a unit.
-pub const SUMMARY_COLUMNS: [(&str, &str); 19] = [
-    ("record", ""),
-    ("hic15", ""),
-    ("hic15_t1", "s"),
-    ("hic15_t2", "s"),
-    ("hic36", ""),
-    ("hic36_t1", "s"),
-    ("hic36_t2", "s"),
-    ("a_peak_g", "g"),
-    ("a_peak_t", "s"),
-    ("a3ms_g", "g"),
-    ("wdot_peak", "rad/s²"),
-    ("wdot_peak_t", "s"),
-    ("w_peak", "rad/s"),
-    ("w_peak_t", "s"),
-    ("wx_peak", "rad/s"),
-    ("wy_peak", "rad/s"),
-    ("wz_peak", "rad/s"),
-    ("bric", ""),
-    ("damage", ""),
-];
+/// The columns of napinj's summary row with their units, as the HTML table
+/// heads them ("" for a number without a unit): `record`, then nap-core's
+/// summary columns.
+pub const SUMMARY_COLUMNS: [(&str, &str); VALUES + 1] = {
+    let mut out = [("record", ""); VALUES + 1];
+    let mut i = 0;
+    while i < VALUES {
+        out[i + 1] = (COLUMNS[i].name, COLUMNS[i].unit.pretty());
+        i += 1;
+    }
+    out
+};
 
 /// napinj's summary of one record (`nap_core::criteria`, read from its CSV
 /// by `nap_io::summary`): HIC from the resultant in g with its window in s,

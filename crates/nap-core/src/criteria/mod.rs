@@ -30,7 +30,9 @@ pub use damage::{damage, Damage, DamageModel};
 pub use frame::{Frame, FrameError, ORTHONORMAL_TOL};
 pub use hic::{hic, Hic, HIC15_WINDOW, HIC36_WINDOW};
 pub use peaks::{peak_abs, peak_magnitude, Peak};
-pub use summary::{summarize, Summary, SummaryOptions, SUMMARY_FIELDS};
+pub use summary::{
+    summarize, Column, ColumnUnit, Summary, SummaryOptions, COLUMNS, SUMMARY_FIELDS, VALUES,
+};
 pub use transfer::{at_point, point_acceleration};
 
 use crate::filter::UniformityError;

@@ -32,97 +32,151 @@ use crate::filter::check_uniform;
 use crate::Vec3;
 use std::borrow::Cow;
 
-/// The field names of a summary row, in order (the CSV header and the JSON
-/// keys).
-pub const SUMMARY_FIELDS: [&str; 19] = [
-    "record",
-    "hic15",
-    "hic15_t1",
-    "hic15_t2",
-    "hic36",
-    "hic36_t1",
-    "hic36_t2",
-    "a_peak_g",
-    "a_peak_t",
-    "a3ms_g",
-    "wdot_peak",
-    "wdot_peak_t",
-    "w_peak",
-    "w_peak_t",
-    "wx_peak",
-    "wy_peak",
-    "wz_peak",
-    "bric",
-    "damage",
-];
-
-/// One record's criteria (units in the module docs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Summary {
-    /// The caller's name for the record.
-    pub record: String,
-    /// HIC15.
-    pub hic15: f64,
-    /// Start of the HIC15 window (s).
-    pub hic15_t1: f64,
-    /// End of the HIC15 window (s).
-    pub hic15_t2: f64,
-    /// HIC36.
-    pub hic36: f64,
-    /// Start of the HIC36 window (s).
-    pub hic36_t1: f64,
-    /// End of the HIC36 window (s).
-    pub hic36_t2: f64,
-    /// Peak linear resultant (g).
-    pub a_peak_g: f64,
-    /// Its time (s).
-    pub a_peak_t: f64,
-    /// The 3 ms clip of the linear resultant (g).
-    pub a3ms_g: f64,
-    /// Peak angular-acceleration resultant (rad/s^2).
-    pub wdot_peak: f64,
-    /// Its time (s).
-    pub wdot_peak_t: f64,
-    /// Peak angular-velocity resultant (rad/s).
-    pub w_peak: f64,
-    /// Its time (s).
-    pub w_peak_t: f64,
-    /// Peak |wx| (rad/s, head axes).
-    pub wx_peak: f64,
-    /// Peak |wy| (rad/s, head axes).
-    pub wy_peak: f64,
-    /// Peak |wz| (rad/s, head axes).
-    pub wz_peak: f64,
-    /// BrIC.
-    pub bric: f64,
-    /// DAMAGE.
-    pub damage: f64,
+/// The unit of a summary column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnUnit {
+    /// A number without a unit (HIC, BrIC, DAMAGE).
+    None,
+    /// A time, in s.
+    Second,
+    /// A linear acceleration, in g.
+    G,
+    /// An angular acceleration, in rad/s^2.
+    RadPerS2,
+    /// An angular velocity, in rad/s.
+    RadPerS,
 }
 
+impl ColumnUnit {
+    /// The unit in ASCII (`rad/s^2`), "" for none: for CSV and JSON.
+    pub const fn ascii(self) -> &'static str {
+        match self {
+            ColumnUnit::None => "",
+            ColumnUnit::Second => "s",
+            ColumnUnit::G => "g",
+            ColumnUnit::RadPerS2 => "rad/s^2",
+            ColumnUnit::RadPerS => "rad/s",
+        }
+    }
+
+    /// The unit as a page shows it (`rad/s²`), "" for none.
+    pub const fn pretty(self) -> &'static str {
+        match self {
+            ColumnUnit::RadPerS2 => "rad/s²",
+            other => other.ascii(),
+        }
+    }
+}
+
+/// One column of the summary row: its name (the CSV header and the JSON
+/// key), its unit, what it is, and how to read and set it in a [`Summary`].
+#[derive(Debug, Clone, Copy)]
+pub struct Column {
+    /// The column's name.
+    pub name: &'static str,
+    /// Its unit.
+    pub unit: ColumnUnit,
+    /// What it is, in a few words.
+    pub what: &'static str,
+    /// Its value in a summary.
+    pub get: fn(&Summary) -> f64,
+    /// Sets it in a summary.
+    pub set: fn(&mut Summary, f64),
+}
+
+/// The summary row, written once: each line a field of [`Summary`] and a
+/// [`Column`] of [`COLUMNS`], in the row's order. A new criterion is one line
+/// here (and its computation in [`summarize`]); the CSV and JSON writers
+/// and reader (nap-io), the page's table (nap-plot) and every name list
+/// follow from it.
+macro_rules! summary_row {
+    ($($field:ident : $unit:ident, $what:literal;)*) => {
+        /// One record's criteria (the columns of [`COLUMNS`]; units in the
+        /// module docs).
+        #[derive(Debug, Clone, PartialEq, Default)]
+        pub struct Summary {
+            /// The caller's name for the record.
+            pub record: String,
+            $(
+                #[doc = $what]
+                pub $field: f64,
+            )*
+        }
+
+        /// The numeric columns of the summary row, in order (`record`
+        /// comes first and is not one of them).
+        pub const COLUMNS: [Column; summary_row!(@count $($field)*)] = [
+            $(Column {
+                name: stringify!($field),
+                unit: ColumnUnit::$unit,
+                what: $what,
+                get: |s| s.$field,
+                set: |s, v| s.$field = v,
+            },)*
+        ];
+    };
+    (@count $($field:ident)*) => { 0 $(+ summary_row!(@one $field))* };
+    (@one $field:ident) => { 1 };
+}
+
+summary_row! {
+    hic15: None, "HIC over windows <= 15 ms of the linear resultant.";
+    hic15_t1: Second, "Start of the HIC15 window (s).";
+    hic15_t2: Second, "End of the HIC15 window (s).";
+    hic36: None, "HIC over windows <= 36 ms of the linear resultant.";
+    hic36_t1: Second, "Start of the HIC36 window (s).";
+    hic36_t2: Second, "End of the HIC36 window (s).";
+    a_peak_g: G, "Peak linear resultant (g).";
+    a_peak_t: Second, "Its time (s).";
+    a3ms_g: G, "The 3 ms clip of the linear resultant (g).";
+    wdot_peak: RadPerS2, "Peak angular-acceleration resultant (rad/s^2).";
+    wdot_peak_t: Second, "Its time (s).";
+    w_peak: RadPerS, "Peak angular-velocity resultant (rad/s).";
+    w_peak_t: Second, "Its time (s).";
+    wx_peak: RadPerS, "Peak |wx| (rad/s, head axes).";
+    wy_peak: RadPerS, "Peak |wy| (rad/s, head axes).";
+    wz_peak: RadPerS, "Peak |wz| (rad/s, head axes).";
+    bric: None, "BrIC.";
+    damage: None, "DAMAGE.";
+}
+
+/// The number of numeric columns.
+pub const VALUES: usize = COLUMNS.len();
+
+/// The field names of a summary row, in order (the CSV header and the JSON
+/// keys): `record`, then [`COLUMNS`]' names.
+pub const SUMMARY_FIELDS: [&str; VALUES + 1] = {
+    let mut out = ["record"; VALUES + 1];
+    let mut i = 0;
+    while i < VALUES {
+        out[i + 1] = COLUMNS[i].name;
+        i += 1;
+    }
+    out
+};
+
 impl Summary {
-    /// The numbers of the row in [`SUMMARY_FIELDS`] order (all but
-    /// `record`).
-    pub fn values(&self) -> [f64; 18] {
-        [
-            self.hic15,
-            self.hic15_t1,
-            self.hic15_t2,
-            self.hic36,
-            self.hic36_t1,
-            self.hic36_t2,
-            self.a_peak_g,
-            self.a_peak_t,
-            self.a3ms_g,
-            self.wdot_peak,
-            self.wdot_peak_t,
-            self.w_peak,
-            self.w_peak_t,
-            self.wx_peak,
-            self.wy_peak,
-            self.wz_peak,
-            self.bric,
-            self.damage,
-        ]
+    /// The numbers of the row in [`COLUMNS`] order.
+    pub fn values(&self) -> [f64; VALUES] {
+        std::array::from_fn(|i| (COLUMNS[i].get)(self))
+    }
+
+    /// A summary from its record's name and its numbers in [`COLUMNS`]
+    /// order (the inverse of [`Summary::values`]).
+    pub fn from_values(record: String, v: &[f64; VALUES]) -> Summary {
+        let mut s = Summary {
+            record,
+            ..Summary::default()
+        };
+        for (c, &x) in COLUMNS.iter().zip(v) {
+            (c.set)(&mut s, x);
+        }
+        s
+    }
+
+    /// A summary of `record` with every criterion NaN (not computed).
+    pub fn empty(record: String) -> Summary {
+        Summary::from_values(record, &[f64::NAN; VALUES])
     }
 }
 

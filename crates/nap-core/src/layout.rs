@@ -1060,6 +1060,29 @@ fn rate_solve(layout: &Layout) -> Result<Option<DMatrix<f64>>, LayoutError> {
     Ok(Some(full))
 }
 
+/// The angular acceleration of a [`Class::Differentiated`] layout: the
+/// derivative of the measured angular velocity `w` at the uniform `times`,
+/// by central differences (`(w[i+1] - w[i-1]) / (t[i+1] - t[i-1])`, second
+/// order) and one-sided first differences at the two ends.
+///
+/// As a filter a central difference over a step `h` has the gain
+/// `sin(2 pi f h) / (2 pi f h)` of the exact derivative at frequency `f`:
+/// 0.998 at a tenth of the sampling rate's half (f = 0.05/h), 0.64 at half
+/// the Nyquist frequency; the derivative of noise is amplified by up to
+/// `1/h`. Records shorter than two samples have no derivative (empty).
+pub fn differentiate(times: &[f64], w: &[Vec3]) -> Vec<Vec3> {
+    let n = w.len().min(times.len());
+    if n < 2 {
+        return Vec::new();
+    }
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            (w[b] - w[a]) / (times[b] - times[a])
+        })
+        .collect()
+}
+
 /// A layout bound to its arms (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Package {
@@ -1135,6 +1158,19 @@ impl Package {
     #[inline]
     pub fn combine(&self, q: &[f64]) -> Vec6 {
         Vec6::from_fn(|c, _| self.combination.signal(c, |s| q[s]))
+    }
+
+    /// The angular velocity the rate sensors measure (rad/s) from one sample
+    /// of the readings (layout order), for a layout with rate sensors: the
+    /// least-squares solution of `u_s . w = q_s` over the rate sensors.
+    pub fn angular_velocity(&self, q: &[f64]) -> Option<Vec3> {
+        let w = self.rates.as_ref()?;
+        Some(Vec3::from_fn(|k, _| {
+            (0..w.ncols())
+                .filter(|&s| w[(k, s)] != 0.0)
+                .map(|s| w[(k, s)] * q[s])
+                .sum()
+        }))
     }
 
     /// The six signals over any [`Real`] scalar, reading `s` got by
@@ -1454,6 +1490,70 @@ mod tests {
             Layout::from_sensors("l", vec![]).unwrap_err(),
             LayoutError::Empty
         );
+    }
+
+    #[test]
+    fn rates_give_the_angular_velocity_and_its_derivative() {
+        let rate = |label: &str, axis: [f64; 3]| SensorSpec {
+            label: label.into(),
+            channel: label.into(),
+            kind: SensorKind::Rate,
+            axis: Vec3::from(axis),
+            offset: Vec3::zeros(),
+            arm: None,
+        };
+        let acc = |label: &str, axis: [f64; 3]| SensorSpec {
+            kind: SensorKind::Accelerometer,
+            ..rate(label, axis)
+        };
+        // Four rate sensors, one skewed: the least-squares w.
+        let s = 0.5f64.sqrt();
+        let l = Layout::from_sensors(
+            "skew",
+            vec![
+                acc("ax", [1.0, 0.0, 0.0]),
+                acc("ay", [0.0, 1.0, 0.0]),
+                acc("az", [0.0, 0.0, 1.0]),
+                rate("w1", [1.0, 0.0, 0.0]),
+                rate("w2", [0.0, 1.0, 0.0]),
+                rate("w3", [0.0, 0.0, 1.0]),
+                rate("w4", [s, s, 0.0]),
+            ],
+        )
+        .unwrap();
+        let p = l.package(&Arms::equal(1.0)).unwrap();
+        let w = Vec3::new(3.0, -4.0, 5.0);
+        let q: Vec<f64> = l
+            .sensors()
+            .iter()
+            .map(|s| {
+                if s.kind == SensorKind::Rate {
+                    s.axis.dot(&w)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert!((p.angular_velocity(&q).unwrap() - w).norm() < 1e-12);
+        assert!(Layout::nap_3222()
+            .package(&arms())
+            .unwrap()
+            .angular_velocity(&[0.0; 9])
+            .is_none());
+        // The derivative of w = (t^2, sin t, 3t): exact for the linear part,
+        // second order elsewhere.
+        let times: Vec<f64> = (0..=100).map(|i| i as f64 * 1e-3).collect();
+        let ws: Vec<Vec3> = times
+            .iter()
+            .map(|&t| Vec3::new(t * t, t.sin(), 3.0 * t))
+            .collect();
+        let d = differentiate(&times, &ws);
+        for (i, (t, dw)) in times.iter().zip(&d).enumerate().skip(1).take(99) {
+            assert!((dw.x - 2.0 * t).abs() < 1e-9, "{i}");
+            assert!((dw.y - t.cos()).abs() < 2e-7, "{i}");
+            assert!((dw.z - 3.0).abs() < 1e-9, "{i}");
+        }
+        assert!(differentiate(&times[..1], &ws[..1]).is_empty());
     }
 
     #[test]

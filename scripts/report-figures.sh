@@ -12,8 +12,9 @@
 #   test6-apparent.svg            Test 6's apparent linear acceleration
 #                                 (Figure 8: "> 2000 g")
 #   test6-residual.svg            Test 6's residual after correction by the
-#                                 three integrators, log scale (Figure 9;
-#                                 Section 6.1.1: "29 g to 35 g")
+#                                 three integrators, log scale (Figure 38;
+#                                 Section 6.1.1: "29 g to 35 g" for Tests
+#                                 2, 4, 6)
 #
 #   scripts/report-figures.sh [OUT_DIR [RUNS_DIR]]
 #

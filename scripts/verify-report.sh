@@ -4,8 +4,9 @@
 # tables: the report's figure where it gives one, ours with Euler (NAPFLDEUL)
 # and ours with RK4; then the studies of issue 15 (docs/REPORT-STUDIES.md),
 # which rerun the report's own programs as listed (scripts/naplabg.awk and
-# napfld --method rk4-frozen), the sample-rate study, the unused matrices and
-# the Table 3-1 campaign against kinematics; then a worked head impact
+# napfld --method rk4-frozen), the sample rate Section 5.3's "< 10 g" needs,
+# the sample-rate study, the unused matrices and the Table 3-1 campaign
+# against kinematics; then a worked head impact
 # through napcfc, napfld --at and napinj (scripts/head-impact-example.sh).
 # The report's figures are redrawn from these runs into docs/figures/
 # (scripts/report-figures.sh, issue 14) and linked from the tables.
@@ -115,7 +116,7 @@ figure() {
   printf '\n![%s](figures/%s)\n' "$2" "$1"
 }
 figure test6-apparent.svg "Test 6: apparent linear acceleration QDOTX, QDOTY, QDOTZ before correction, with the report's '> 2,000 g' (Figure 8) marked"
-figure test6-residual.svg "Test 6: residual of RZ after correction by NAPFLDEUL, NAPFLDRK as listed and RK4 on a log scale, with the report's 29 g to 35 g marked (Figure 9)"
+figure test6-residual.svg "Test 6: residual of RZ after correction by NAPFLDEUL, NAPFLDRK as listed and RK4 on a log scale, with Section 6.1.1's 29 g to 35 g for Tests 2, 4, 6 marked (Test 6's own plot is Figure 38; Figure 9 is Section 5.3's '< 10 g', taken up in its own section below)"
 
 cat <<'MID'
 
@@ -370,6 +371,90 @@ for t in "2|ERTERM001" "4|ERTERM002" "6|ERTERM009"; do
   printf '| %s | %s | %s | %s | %s | %s | %s |\n' "$num" "$m" "$(chans "$work/test$num.csv" "$c" euler)" \
     "$(chans "$work/test$num.csv" "$c" rk4-frozen)" "$(chans "$work/l.csv" "$c" euler)" \
     "$(chans "$work/l.csv" "$c" rk4-frozen)" "$(chans "$work/l4.csv" "$c" rk4-frozen "$work/l.csv")"
+done
+
+cat <<'NINE'
+
+## Section 5.3 and Figure 9: "< 10 g" after correction
+
+Section 5.3 runs "a half-sine pulse about each axis" (Figure 7) through
+ERTERM009: the apparent linear accelerations are "quite large (>2000g)"
+(Figure 8) and "after correction become insignificant (<10g)" (Figure 9).
+It gives neither the pulses' size and duration nor the sample rate. Test 6's
+pulses (20,000 rad/s², 0.1 s about all three axes) meet Figure 8's claim but
+not Figure 9's at 1,000 samples/s, the rate of Tests 1-7. The lowest rate
+at which their largest linear residual is below 10 g, scanning up in steps
+of 10 samples/s from 95 % of the first-order estimate 1,000 × E(1,000) / 10
+(where the residual must still be above 10 g); residuals in g. RK4 is below
+10 g at 1,000 samples/s already (Tests 1-7 above).
+
+| laboratory, correction | at 1,000 samples/s | lowest rate below 10 g | residual there | 10 samples/s lower |
+|---|---|---|---|---|
+NINE
+c9=$(coef "$E/ERTERM009.DAT")
+t6_naplab=(--wdot-x halfsine:20000,0.1 --wdot-y halfsine:20000,0.1 --wdot-z halfsine:20000,0.1)
+t6_listed=(-v wx=20000,0.1 -v wy=20000,0.1 -v wz=20000,0.1)
+# t6res LAB METHOD R: the largest linear residual (g, unrounded) of Test 6's
+# pulses at R samples/s; LAB is naplab, listed (NAPLABG as listed) or g124
+# (its file at G12.4, corrected against the unrounded one, as above).
+t6res() {
+  local dt ref="$work/t6.csv"
+  dt=$(awk -v r="$3" 'BEGIN { printf "%.17g", 1 / r }')
+  case "$1" in
+    naplab) "$bin/naplab" --errors "$E/ERTERM009.DAT" "${t6_naplab[@]}" --dt "$dt" --end 0.1 -o "$work/t6.csv" ;;
+    listed) listed_lab "$c9" "$3" 0.1 "$work/t6.csv" "${t6_listed[@]}" ;;
+    g124)
+      listed_lab "$c9" "$3" 0.1 "$work/t6l.csv" "${t6_listed[@]}"
+      g124 "$work/t6l.csv" "$work/t6.csv"
+      ref="$work/t6l.csv"
+      ;;
+  esac
+  "$bin/napfld" --coef "$c9" --input "$work/t6.csv" --method "$2" --reference "$ref" -o /dev/null 2>"$work/table"
+  awk '$1 ~ /^r[xyz]$/ { if ($2 > l) l = $2 } END { printf "%.17g", l }' l=0 "$work/table"
+}
+# under10 E: whether a residual E is below 10 g.
+under10() {
+  awk -v e="$1" 'BEGIN { exit !(e < 10) }'
+}
+for k in "naplab|euler|naplab, NAPFLDEUL" "naplab|rk4-frozen|naplab, NAPFLDRK as listed" \
+  "listed|rk4-frozen|NAPLABG and NAPFLDRK as listed" "g124|rk4-frozen|the same, G12.4 file"; do
+  IFS='|' read -r lab meth name <<<"$k"
+  e1=$(t6res "$lab" "$meth" 1000)
+  R=$(awk -v e="$e1" 'BEGIN { printf "%d", 10 * int(0.95 * 1000 * e / 10 / 10) }')
+  prev=$(t6res "$lab" "$meth" "$R")
+  if under10 "$prev"; then
+    echo "verify-report: $name is already below 10 g at $R samples/s, where the scan starts" >&2
+    exit 1
+  fi
+  while :; do
+    R=$((R + 10))
+    e=$(t6res "$lab" "$meth" "$R")
+    under10 "$e" && break
+    prev=$e
+  done
+  printf '| %s | %s | %s | %s | %s |\n' "$name" "$(awk -v e="$e1" 'BEGIN { printf "%.3g", e }')" "$R" \
+    "$(awk -v e="$e" 'BEGIN { printf "%.4g", e }')" "$(awk -v e="$prev" 'BEGIN { printf "%.4g", e }')"
+done
+
+cat <<'NINE'
+
+At 1,000 samples/s, pulses that reach Test 6's angular velocity (2 M T / π
+at their end) more slowly give the same apparent acceleration, which comes
+almost all from the angular-velocity terms, for less residual (which goes
+as M² T): largest |QDOT*| and largest linear residual, in g.
+
+| pulses about x, y, z | apparent | naplab, NAPFLDEUL | naplab, NAPFLDRK as listed | NAPLABG and NAPFLDRK as listed |
+|---|---|---|---|---|
+NINE
+for pulse in "20000|0.1|20,000 rad/s², 0.1 s (Test 6)" "5000|0.4|5,000 rad/s², 0.4 s"; do
+  IFS='|' read -r M T name <<<"$pulse"
+  "$bin/naplab" --errors "$E/ERTERM009.DAT" --wdot-x "halfsine:$M,$T" --wdot-y "halfsine:$M,$T" \
+    --wdot-z "halfsine:$M,$T" --end "$T" -o "$work/n.csv"
+  listed_lab "$c9" 1000 "$T" "$work/l.csv" -v wx="$M,$T" -v wy="$M,$T" -v wz="$M,$T"
+  read -r _ ne <<<"$(residual "$work/n.csv" "$c9" euler)"
+  read -r _ nf <<<"$(residual "$work/n.csv" "$c9" rk4-frozen)"
+  read -r _ lf <<<"$(residual "$work/l.csv" "$c9" rk4-frozen)"
+  printf '| %s | %s | %s | %s | %s |\n' "$name" "$(apparent "$work/n.csv")" "$ne" "$nf" "$lf"
 done
 
 cat <<'KTAB'

@@ -221,6 +221,23 @@ cat <<'TAIL'
 - Figure 21's caption names ERTERM009 for Test 1; the text of Section 6.1.1
   pairs Tests 1, 3, 5 (y only) with ERTERM001, 002, 009 as Tests 2, 4, 6
   (all axes) are, and Test 1 is run here with ERTERM001.
+
+## Not reproduced: the noisy-signal runs (Sections 5.4 and 6.1.1)
+
+Section 5.4 (Figures 10-13) fed NAPLAB the head accelerations of two NHTSA
+tests in UDS files, V0200AA00.001-.003 as the linear inputs and
+V0201AA00.001-.003 times 1,000 as the angular ones, through ERTERM009, on
+all 1,993 points (Figures 10-12) and on 250 (Figure 13). Tests 16-19 of
+Section 6.1.1 (Figures 47-58) ran "field data" through ERTERM009 the same
+way: 250 and 1,993 points, about y only (Tests 16, 17) and about all three
+axes (Tests 18, 19). The report gives the files' names and plots of them,
+but not the data: no sample value, not their sample rate, not how the 250
+points were taken from the 1,993, and for Tests 16-19 not even which files.
+The files are neither in the report nor here, so these runs are not
+reproduced. Given the six files, `expfile` reads them directly (UDS-1992)
+with `--angular-scale 1000 --ignore-yunits`, Section 5.4's scaling of
+linear data into angular inputs (`--every 8` keeps 250 of 1,993 points,
+one way of taking them), and naplab and napfld run the result as above.
 TAIL
 
 # ---------------------------------------------------------------------------

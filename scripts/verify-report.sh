@@ -350,7 +350,8 @@ uncorrected peak is 14,690.2 at every rate from 2,000 samples/s up
 samples/s, in steps of 50 from 5,000 to 14,000), and the largest
 samples fall at 0.0715, 0.06725, 0.0625, 0.05775 and 0.0535 s, the
 captions' times to their four decimals; at 10,000 samples/s they fall at
-0.0716, 0.0673, 0.0625, 0.0578 and 0.0536 s.
+0.0716, 0.0673, 0.0625, 0.0578 and 0.0536 s. Peaks are the largest
+samples, as in the table above.
 
 | samples/s | naplab: uncorrected | then corrected | NAPLABG as listed: uncorrected | then corrected |
 |---|---|---|---|---|
@@ -364,7 +365,16 @@ for R in 1000 2000 4000 8000 10000 16000; do
   "$bin/napfld" --coef "$c" --input "$work/n.csv" --method rk4-frozen -o "$work/g.csv"
   printf '| %s | %s | %s | %s | %s |\n' "$R" "$(smax "$work/n.csv" 15)" "$(smax "$work/g.csv" 9 | cut -d' ' -f1)" \
     "$(smax "$work/l.csv" 15)" "$(smax "$work/f.csv" 9 | cut -d' ' -f1)"
+  if [ "$R" = 1000 ] || [ "$R" = 8000 ]; then
+    cp "$work/g.csv" "$work/g$R.csv"
+    cp "$work/f.csv" "$work/f$R.csv"
+  fi
 done
+printf '\nRefined by the parabola through the largest sample and its neighbours, as\n'
+printf '"Tests 20-24: cross-axis sensitivity" refines its peaks, the corrected\n'
+printf 'peaks at 1,000 samples/s are %s (naplab; that\n' "$(peak "$work/g1000.csv" 9)"
+printf "table's Test 20 is the same run) and %s (NAPLABG\n" "$(peak "$work/f1000.csv" 9)"
+printf 'as listed); at 8,000 samples/s they are %s and\n%s.\n' "$(peak "$work/g8000.csv" 9)" "$(peak "$work/f8000.csv" 9)"
 
 cat <<'T246'
 

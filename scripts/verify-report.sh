@@ -349,9 +349,10 @@ uncorrected peak is 14,690.2 at every rate from 2,000 samples/s up
 `scripts/fig66-rate-scan.sh` finds them together only from 7,650 to 8,350
 samples/s, in steps of 50 from 5,000 to 14,000), and the largest
 samples fall at 0.0715, 0.06725, 0.0625, 0.05775 and 0.0535 s, the
-captions' times to their four decimals; at 10,000 samples/s they fall at
-0.0716, 0.0673, 0.0625, 0.0578 and 0.0536 s. Peaks are the largest
-samples, as in the table above.
+captions' times to their four decimals (rounded half to even: truncated,
+0.05775 would be 0.0577; docs/DEVIATIONS.md section 11); at 10,000
+samples/s they fall at 0.0716, 0.0673, 0.0625, 0.0578 and 0.0536 s. Peaks
+are the largest samples, as in the table above.
 
 | samples/s | naplab: uncorrected | then corrected | NAPLABG as listed: uncorrected | then corrected |
 |---|---|---|---|---|

@@ -4,8 +4,9 @@
 # tables: the report's figure where it gives one, ours with Euler (NAPFLDEUL)
 # and ours with RK4; then the studies of issue 15 (docs/REPORT-STUDIES.md),
 # which rerun the report's own programs as listed (scripts/naplabg.awk and
-# napfld --method rk4-frozen), the sample-rate study, the unused matrices and
-# the Table 3-1 campaign against kinematics; then a worked head impact
+# napfld --method rk4-frozen), the sample rate Section 5.3's "< 10 g" needs,
+# the sample-rate study, the unused matrices and the Table 3-1 campaign
+# against kinematics; then a worked head impact
 # through napcfc, napfld --at and napinj (scripts/head-impact-example.sh).
 # The report's figures are redrawn from these runs into docs/figures/
 # (scripts/report-figures.sh, issue 14) and linked from the tables.
@@ -115,7 +116,7 @@ figure() {
   printf '\n![%s](figures/%s)\n' "$2" "$1"
 }
 figure test6-apparent.svg "Test 6: apparent linear acceleration QDOTX, QDOTY, QDOTZ before correction, with the report's '> 2,000 g' (Figure 8) marked"
-figure test6-residual.svg "Test 6: residual of RZ after correction by NAPFLDEUL, NAPFLDRK as listed and RK4 on a log scale, with the report's 29 g to 35 g marked (Figure 9)"
+figure test6-residual.svg "Test 6: residual of RZ after correction by NAPFLDEUL, NAPFLDRK as listed and RK4 on a log scale, with Section 6.1.1's 29 g to 35 g for Tests 2, 4, 6 marked (Test 6's own plot is Figure 38; Figure 9 is Section 5.3's '< 10 g', taken up in its own section below)"
 
 cat <<'MID'
 
@@ -220,6 +221,23 @@ cat <<'TAIL'
 - Figure 21's caption names ERTERM009 for Test 1; the text of Section 6.1.1
   pairs Tests 1, 3, 5 (y only) with ERTERM001, 002, 009 as Tests 2, 4, 6
   (all axes) are, and Test 1 is run here with ERTERM001.
+
+## Not reproduced: the noisy-signal runs (Sections 5.4 and 6.1.1)
+
+Section 5.4 (Figures 10-13) fed NAPLAB the head accelerations of two NHTSA
+tests in UDS files, V0200AA00.001-.003 as the linear inputs and
+V0201AA00.001-.003 times 1,000 as the angular ones, through ERTERM009, on
+all 1,993 points (Figures 10-12) and on 250 (Figure 13). Tests 16-19 of
+Section 6.1.1 (Figures 47-58) ran "field data" through ERTERM009 the same
+way: 250 and 1,993 points, about y only (Tests 16, 17) and about all three
+axes (Tests 18, 19). The report gives the files' names and plots of them,
+but not the data: no sample value, not their sample rate, not how the 250
+points were taken from the 1,993, and for Tests 16-19 not even which files.
+The files are neither in the report nor here, so these runs are not
+reproduced. Given the six files, `expfile` reads them directly (UDS-1992)
+with `--angular-scale 1000 --ignore-yunits`, Section 5.4's scaling of
+linear data into angular inputs (`--every 8` keeps 250 of 1,993 points,
+one way of taking them), and naplab and napfld run the result as above.
 TAIL
 
 # ---------------------------------------------------------------------------
@@ -331,8 +349,10 @@ uncorrected peak is 14,690.2 at every rate from 2,000 samples/s up
 `scripts/fig66-rate-scan.sh` finds them together only from 7,650 to 8,350
 samples/s, in steps of 50 from 5,000 to 14,000), and the largest
 samples fall at 0.0715, 0.06725, 0.0625, 0.05775 and 0.0535 s, the
-captions' times to their four decimals; at 10,000 samples/s they fall at
-0.0716, 0.0673, 0.0625, 0.0578 and 0.0536 s.
+captions' times to their four decimals (rounded half to even: truncated,
+0.05775 would be 0.0577; docs/DEVIATIONS.md section 11); at 10,000
+samples/s they fall at 0.0716, 0.0673, 0.0625, 0.0578 and 0.0536 s. Peaks
+are the largest samples, as in the table above.
 
 | samples/s | naplab: uncorrected | then corrected | NAPLABG as listed: uncorrected | then corrected |
 |---|---|---|---|---|
@@ -346,7 +366,16 @@ for R in 1000 2000 4000 8000 10000 16000; do
   "$bin/napfld" --coef "$c" --input "$work/n.csv" --method rk4-frozen -o "$work/g.csv"
   printf '| %s | %s | %s | %s | %s |\n' "$R" "$(smax "$work/n.csv" 15)" "$(smax "$work/g.csv" 9 | cut -d' ' -f1)" \
     "$(smax "$work/l.csv" 15)" "$(smax "$work/f.csv" 9 | cut -d' ' -f1)"
+  if [ "$R" = 1000 ] || [ "$R" = 8000 ]; then
+    cp "$work/g.csv" "$work/g$R.csv"
+    cp "$work/f.csv" "$work/f$R.csv"
+  fi
 done
+printf '\nRefined by the parabola through the largest sample and its neighbours, as\n'
+printf '"Tests 20-24: cross-axis sensitivity" refines its peaks, the corrected\n'
+printf 'peaks at 1,000 samples/s are %s (naplab; that\n' "$(peak "$work/g1000.csv" 9)"
+printf "table's Test 20 is the same run) and %s (NAPLABG\n" "$(peak "$work/f1000.csv" 9)"
+printf 'as listed); at 8,000 samples/s they are %s and\n%s.\n' "$(peak "$work/g8000.csv" 9)" "$(peak "$work/f8000.csv" 9)"
 
 cat <<'T246'
 
@@ -370,6 +399,90 @@ for t in "2|ERTERM001" "4|ERTERM002" "6|ERTERM009"; do
   printf '| %s | %s | %s | %s | %s | %s | %s |\n' "$num" "$m" "$(chans "$work/test$num.csv" "$c" euler)" \
     "$(chans "$work/test$num.csv" "$c" rk4-frozen)" "$(chans "$work/l.csv" "$c" euler)" \
     "$(chans "$work/l.csv" "$c" rk4-frozen)" "$(chans "$work/l4.csv" "$c" rk4-frozen "$work/l.csv")"
+done
+
+cat <<'NINE'
+
+## Section 5.3 and Figure 9: "< 10 g" after correction
+
+Section 5.3 runs "a half-sine pulse about each axis" (Figure 7) through
+ERTERM009: the apparent linear accelerations are "quite large (>2000g)"
+(Figure 8) and "after correction become insignificant (<10g)" (Figure 9).
+It gives neither the pulses' size and duration nor the sample rate. Test 6's
+pulses (20,000 rad/s², 0.1 s about all three axes) meet Figure 8's claim but
+not Figure 9's at 1,000 samples/s, the rate of Tests 1-7. The lowest rate
+at which their largest linear residual is below 10 g, scanning up in steps
+of 10 samples/s from 95 % of the first-order estimate 1,000 × E(1,000) / 10
+(where the residual must still be above 10 g); residuals in g. RK4 is below
+10 g at 1,000 samples/s already (Tests 1-7 above).
+
+| laboratory, correction | at 1,000 samples/s | lowest rate below 10 g | residual there | 10 samples/s lower |
+|---|---|---|---|---|
+NINE
+c9=$(coef "$E/ERTERM009.DAT")
+t6_naplab=(--wdot-x halfsine:20000,0.1 --wdot-y halfsine:20000,0.1 --wdot-z halfsine:20000,0.1)
+t6_listed=(-v wx=20000,0.1 -v wy=20000,0.1 -v wz=20000,0.1)
+# t6res LAB METHOD R: the largest linear residual (g, unrounded) of Test 6's
+# pulses at R samples/s; LAB is naplab, listed (NAPLABG as listed) or g124
+# (its file at G12.4, corrected against the unrounded one, as above).
+t6res() {
+  local dt ref="$work/t6.csv"
+  dt=$(awk -v r="$3" 'BEGIN { printf "%.17g", 1 / r }')
+  case "$1" in
+    naplab) "$bin/naplab" --errors "$E/ERTERM009.DAT" "${t6_naplab[@]}" --dt "$dt" --end 0.1 -o "$work/t6.csv" ;;
+    listed) listed_lab "$c9" "$3" 0.1 "$work/t6.csv" "${t6_listed[@]}" ;;
+    g124)
+      listed_lab "$c9" "$3" 0.1 "$work/t6l.csv" "${t6_listed[@]}"
+      g124 "$work/t6l.csv" "$work/t6.csv"
+      ref="$work/t6l.csv"
+      ;;
+  esac
+  "$bin/napfld" --coef "$c9" --input "$work/t6.csv" --method "$2" --reference "$ref" -o /dev/null 2>"$work/table"
+  awk '$1 ~ /^r[xyz]$/ { if ($2 > l) l = $2 } END { printf "%.17g", l }' l=0 "$work/table"
+}
+# under10 E: whether a residual E is below 10 g.
+under10() {
+  awk -v e="$1" 'BEGIN { exit !(e < 10) }'
+}
+for k in "naplab|euler|naplab, NAPFLDEUL" "naplab|rk4-frozen|naplab, NAPFLDRK as listed" \
+  "listed|rk4-frozen|NAPLABG and NAPFLDRK as listed" "g124|rk4-frozen|the same, G12.4 file"; do
+  IFS='|' read -r lab meth name <<<"$k"
+  e1=$(t6res "$lab" "$meth" 1000)
+  R=$(awk -v e="$e1" 'BEGIN { printf "%d", 10 * int(0.95 * 1000 * e / 10 / 10) }')
+  prev=$(t6res "$lab" "$meth" "$R")
+  if under10 "$prev"; then
+    echo "verify-report: $name is already below 10 g at $R samples/s, where the scan starts" >&2
+    exit 1
+  fi
+  while :; do
+    R=$((R + 10))
+    e=$(t6res "$lab" "$meth" "$R")
+    under10 "$e" && break
+    prev=$e
+  done
+  printf '| %s | %s | %s | %s | %s |\n' "$name" "$(awk -v e="$e1" 'BEGIN { printf "%.3g", e }')" "$R" \
+    "$(awk -v e="$e" 'BEGIN { printf "%.4g", e }')" "$(awk -v e="$prev" 'BEGIN { printf "%.4g", e }')"
+done
+
+cat <<'NINE'
+
+At 1,000 samples/s, pulses that reach Test 6's angular velocity (2 M T / π
+at their end) more slowly give the same apparent acceleration, which comes
+almost all from the angular-velocity terms, for less residual (which goes
+as M² T): largest |QDOT*| and largest linear residual, in g.
+
+| pulses about x, y, z | apparent | naplab, NAPFLDEUL | naplab, NAPFLDRK as listed | NAPLABG and NAPFLDRK as listed |
+|---|---|---|---|---|
+NINE
+for pulse in "20000|0.1|20,000 rad/s², 0.1 s (Test 6)" "5000|0.4|5,000 rad/s², 0.4 s"; do
+  IFS='|' read -r M T name <<<"$pulse"
+  "$bin/naplab" --errors "$E/ERTERM009.DAT" --wdot-x "halfsine:$M,$T" --wdot-y "halfsine:$M,$T" \
+    --wdot-z "halfsine:$M,$T" --end "$T" -o "$work/n.csv"
+  listed_lab "$c9" 1000 "$T" "$work/l.csv" -v wx="$M,$T" -v wy="$M,$T" -v wz="$M,$T"
+  read -r _ ne <<<"$(residual "$work/n.csv" "$c9" euler)"
+  read -r _ nf <<<"$(residual "$work/n.csv" "$c9" rk4-frozen)"
+  read -r _ lf <<<"$(residual "$work/l.csv" "$c9" rk4-frozen)"
+  printf '| %s | %s | %s | %s | %s |\n' "$name" "$(apparent "$work/n.csv")" "$ne" "$nf" "$lf"
 done
 
 cat <<'KTAB'

@@ -2,8 +2,8 @@
 //! through creatmat, naplab and napfld.
 //!
 //! The sensors are simulated independently of the lab model by
-//! `crates/nap-core/tests/common` (full kinematics at each sensor's true
-//! position, the sensor model A1-23..A1-25):
+//! `nap_core::testing` (full kinematics at each sensor's true position, the
+//! sensor model A1-23..A1-25):
 //!
 //! * ideal sensors, equal and unequal arms, |w| up to 3000 rad/s: nap9 gives
 //!   the true angular and linear accelerations to 1e-9 relative at every
@@ -18,17 +18,15 @@
 //!   the coefficients in their places.
 
 mod common;
-#[path = "../crates/nap-core/tests/common/mod.rs"]
-mod sim;
 
 use common::{fails_in, ok_in, root, run_in, uds_channel, Run};
 use nap_core::constants::G;
 use nap_core::decimal::UniformTimes;
+use nap_core::testing::{sensor_outputs, Rng};
 use nap_core::{Arms, Coefficients, ErrorTerms, Model, Sensor, SystemMatrices, Vec3, Vec6};
 use nap_io::numbers::fmt_f64;
 use nap_io::trace::TraceReader;
 use nap_io::uds::NumForm;
-use sim::{sensor_outputs, Rng};
 use std::fs;
 use std::path::{Path, PathBuf};
 

@@ -8,7 +8,8 @@
 //! unchanged.
 //!
 //! The plot's position is not taken from the code under test: it is found in
-//! the image as the 2-pixel black frame round each plot. With the time range
+//! the image as the 2-pixel black frame round each plot (`nap_plot::testing`,
+//! shared with nap-plot's own pixel tests). With the time range
 //! fixed by the command line (and the value range, where the test needs
 //! it), a data point (t, v) belongs at
 //! `x = left + (t - t0) / (t1 - t0) * (right - left)`, likewise for y.
@@ -16,8 +17,11 @@
 mod common;
 
 use common::{test6_lab, Dir};
+use nap_plot::testing::{
+    apex, apex_of_width, assert_near, frames, pixels_of, top_in_column, Frame, PIXEL_TOL,
+};
 use nap_plot::{
-    rasterize, Raster, Rgb, HIC15_COLOR, HIC36_COLOR, PALETTE, RESULTANT_COLOR, X_COLOR, Y_COLOR,
+    rasterize, Raster, HIC15_COLOR, HIC36_COLOR, PALETTE, RESULTANT_COLOR, X_COLOR, Y_COLOR,
     Z_COLOR,
 };
 use std::f64::consts::PI;
@@ -25,159 +29,9 @@ use std::f64::consts::PI;
 /// g in in/s^2 (the report's GC): a 7-column file's in/s^2 are drawn in g.
 const G: f64 = 386.089;
 
-/// How far (pixels) a curve may sit from where the data puts it: one pixel
-/// of rounding to the pixel grid, one of the 2-pixel stroke's width.
-const PIXEL_TOL: f64 = 2.0;
-
-/// Largest distance (sum of channel differences) at which a pixel counts as
-/// a curve's colour: the stroke's centre pixels are the pure colour.
-const COLOR_TOL: i32 = 60;
-
-/// Below this on every channel a pixel is frame black.
-const BLACK_MAX: u8 = 20;
-
-/// Shortest dark run taken for a frame edge.
-const MIN_EDGE: u32 = 150;
-
 /// A pixel is tinted (a translucent window over white or grey) when its
 /// channels differ by more than this; greys and blacks differ by none.
 const TINT: i32 = 8;
-
-fn is_color(p: [u8; 4], c: Rgb) -> bool {
-    let d = (i32::from(p[0]) - i32::from(c.0)).abs()
-        + (i32::from(p[1]) - i32::from(c.1)).abs()
-        + (i32::from(p[2]) - i32::from(c.2)).abs();
-    d <= COLOR_TOL
-}
-
-fn is_black(p: [u8; 4]) -> bool {
-    p[0] <= BLACK_MAX && p[1] <= BLACK_MAX && p[2] <= BLACK_MAX
-}
-
-/// A plot's frame: the centre line of each 2-pixel edge.
-#[derive(Debug, Clone, Copy)]
-struct Frame {
-    left: f64,
-    right: f64,
-    top: f64,
-    bottom: f64,
-}
-
-impl Frame {
-    fn px(&self, t: f64, t0: f64, t1: f64) -> f64 {
-        self.left + (t - t0) / (t1 - t0) * (self.right - self.left)
-    }
-    fn py(&self, v: f64, v0: f64, v1: f64) -> f64 {
-        self.bottom - (v - v0) / (v1 - v0) * (self.bottom - self.top)
-    }
-    fn inside(&self, x: u32, y: u32) -> bool {
-        let (x, y) = (f64::from(x), f64::from(y));
-        x > self.left + 1.0 && x < self.right - 2.0 && y > self.top + 1.0 && y < self.bottom - 2.0
-    }
-}
-
-/// Every plot frame of the image, top to bottom, left to right: pairs of
-/// long two-row black runs of the same extent with black sides between.
-fn frames(img: &Raster) -> Vec<Frame> {
-    let mut runs = Vec::new();
-    for y in 0..img.height {
-        let mut x = 0;
-        while x < img.width {
-            if is_black(img.pixel(x, y).unwrap()) {
-                let start = x;
-                while x < img.width && is_black(img.pixel(x, y).unwrap()) {
-                    x += 1;
-                }
-                if x - start >= MIN_EDGE {
-                    runs.push((y, start, x - 1));
-                }
-            } else {
-                x += 1;
-            }
-        }
-    }
-    let mut edges: Vec<(u32, u32, u32)> = Vec::new();
-    for &(y, a, b) in &runs {
-        if !edges
-            .iter()
-            .any(|&(ey, ea, eb)| ey + 1 == y && ea == a && eb == b)
-        {
-            edges.push((y, a, b));
-        }
-    }
-    let mut out = Vec::new();
-    let mut used = vec![false; edges.len()];
-    for i in 0..edges.len() {
-        if used[i] {
-            continue;
-        }
-        let (y0, a, b) = edges[i];
-        if let Some(j) =
-            (i + 1..edges.len()).find(|&j| !used[j] && edges[j].1 == a && edges[j].2 == b)
-        {
-            used[i] = true;
-            used[j] = true;
-            let y1 = edges[j].0;
-            let side = |x: u32| (y0..=y1 + 1).all(|y| is_black(img.pixel(x, y).unwrap()));
-            assert!(side(a) && side(b), "no vertical edges at {a}, {b}");
-            out.push(Frame {
-                left: f64::from(a + 1),
-                right: f64::from(b),
-                top: f64::from(y0 + 1),
-                bottom: f64::from(y1 + 1),
-            });
-        }
-    }
-    out.sort_by(|p, q| (p.top, p.left).partial_cmp(&(q.top, q.left)).unwrap());
-    out
-}
-
-/// The pixels of colour `c` inside `f`.
-fn pixels_of(img: &Raster, f: &Frame, c: Rgb) -> Vec<(u32, u32)> {
-    let mut out = Vec::new();
-    for y in 0..img.height {
-        for x in 0..img.width {
-            if f.inside(x, y) && is_color(img.pixel(x, y).unwrap(), c) {
-                out.push((x, y));
-            }
-        }
-    }
-    out
-}
-
-/// The highest pixel of colour `c` in column `x` of `f`.
-fn top_in_column(img: &Raster, f: &Frame, c: Rgb, x: u32) -> Option<u32> {
-    (0..img.height).find(|&y| f.inside(x, y) && is_color(img.pixel(x, y).unwrap(), c))
-}
-
-/// The centre of the topmost row of `px`, and the data point's row: on a
-/// stroke two pixels thick the point lies on the boundary below that row.
-fn apex(px: &[(u32, u32)]) -> (f64, f64) {
-    apex_of_width(px, 2)
-}
-
-/// [`apex`] of a stroke `width` pixels wide: the data point lies half the
-/// width below the top row's upper edge.
-fn apex_of_width(px: &[(u32, u32)], width: u32) -> (f64, f64) {
-    let top = px.iter().map(|p| p.1).min().expect("curve not drawn");
-    let xs: Vec<f64> = px
-        .iter()
-        .filter(|p| p.1 == top)
-        .map(|p| f64::from(p.0))
-        .collect();
-    (
-        xs.iter().sum::<f64>() / xs.len() as f64,
-        f64::from(top) + f64::from(width) / 2.0,
-    )
-}
-
-#[track_caller]
-fn assert_near(what: &str, found: f64, expected: f64) {
-    assert!(
-        (found - expected).abs() <= PIXEL_TOL,
-        "{what}: found at pixel {found}, the data puts it at {expected}"
-    );
-}
 
 /// `peak sin(pi (t - t0) / width)` inside the pulse, zero outside.
 fn half_sine(t: f64, t0: f64, width: f64, peak: f64) -> f64 {

@@ -36,6 +36,8 @@ pub mod run;
 pub mod sensors;
 pub mod signal;
 pub mod system;
+#[doc(hidden)]
+pub mod testing;
 pub mod uncertainty;
 
 pub use coefficients::{Channel, Coefficients, Model};

@@ -23,6 +23,8 @@
 //!   `figure`), with napinj's summary rows as `nap_io::summary` reads them.
 //! - [`svg_to_png`], [`rasterize`]: pixels, with the embedded font (module
 //!   `raster`).
+//! - `testing`: how the tests (this crate's and napplot's) find a plot and
+//!   its curves in those pixels; hidden, not API.
 //!
 //! The same input gives the same bytes: no time stamps, no random ids, and
 //! every number in the pictures comes from integer pixel positions or from
@@ -39,6 +41,8 @@ mod raster;
 mod record;
 mod render;
 mod six;
+#[doc(hidden)]
+pub mod testing;
 mod ticks;
 
 pub use error::{FigureError, PlotError};

@@ -3,165 +3,21 @@
 //! in this file puts them.
 //!
 //! The plot's position is not taken from the code under test: it is found in
-//! the image, as the 2-pixel black frame round each plot. With the axis
-//! ranges fixed by the test (or known from the data: the time axis spans the
-//! samples), a data point (t, v) then belongs at
-//! `x = left + (t - t0) / (t1 - t0) * (right - left)`, and likewise for y.
+//! the image, as the 2-pixel black frame round each plot (`nap_plot::testing`,
+//! which napplot's tests share). With the axis ranges fixed by the test (or
+//! known from the data: the time axis spans the samples), a data point
+//! (t, v) then belongs at `x = left + (t - t0) / (t1 - t0) * (right - left)`,
+//! and likewise for y.
 
 use std::f64::consts::PI;
 
-use nap_plot::{
-    chart_svg, rasterize, six_panel_svg, Band, Chart, Raster, Rgb, Series, Summary, TestTraces,
-    YScale, CHART_SIZE, HIC15_COLOR, RESULTANT_COLOR, X_COLOR, Y_COLOR, Z_COLOR,
+use nap_plot::testing::{
+    apex, assert_near, frames, is_black, is_color, mean, pixels_of, top_in_column, PIXEL_TOL,
 };
-
-/// How far (pixels) a curve may sit from where the data puts it: one pixel
-/// of rounding to the pixel grid, one of the 2-pixel stroke's width.
-const PIXEL_TOL: f64 = 2.0;
-
-/// Largest distance (sum of channel differences) at which a pixel counts as
-/// a curve's colour: the stroke's centre pixels are the pure colour;
-/// anti-aliased edges and crossings are further off and are not counted.
-const COLOR_TOL: i32 = 60;
-
-/// Below this on every channel a pixel is frame black.
-const BLACK_MAX: u8 = 20;
-
-/// Shortest dark run taken for a frame edge.
-const MIN_EDGE: u32 = 150;
-
-fn is_color(p: [u8; 4], c: Rgb) -> bool {
-    let d = (i32::from(p[0]) - i32::from(c.0)).abs()
-        + (i32::from(p[1]) - i32::from(c.1)).abs()
-        + (i32::from(p[2]) - i32::from(c.2)).abs();
-    d <= COLOR_TOL
-}
-
-fn is_black(p: [u8; 4]) -> bool {
-    p[0] <= BLACK_MAX && p[1] <= BLACK_MAX && p[2] <= BLACK_MAX
-}
-
-/// A plot's frame in pixel coordinates of its data edges: the centre line
-/// of each 2-pixel edge, i.e. the second pixel of the pair.
-#[derive(Debug, Clone, Copy)]
-struct Frame {
-    left: f64,
-    right: f64,
-    top: f64,
-    bottom: f64,
-}
-
-impl Frame {
-    fn px(&self, t: f64, t0: f64, t1: f64) -> f64 {
-        self.left + (t - t0) / (t1 - t0) * (self.right - self.left)
-    }
-    fn py(&self, v: f64, v0: f64, v1: f64) -> f64 {
-        self.bottom - (v - v0) / (v1 - v0) * (self.bottom - self.top)
-    }
-    /// Pixels strictly inside, clear of the frame's own pixels.
-    fn inside(&self, x: u32, y: u32) -> bool {
-        let (x, y) = (f64::from(x), f64::from(y));
-        x > self.left + 1.0 && x < self.right - 2.0 && y > self.top + 1.0 && y < self.bottom - 2.0
-    }
-}
-
-/// Every plot frame of the image: pairs of long horizontal black runs with
-/// the same extent, the upper pair the top edge, the lower the bottom.
-fn frames(img: &Raster) -> Vec<Frame> {
-    // (row, first column, last column) of each long black run.
-    let mut runs = Vec::new();
-    for y in 0..img.height {
-        let mut x = 0;
-        while x < img.width {
-            if is_black(img.pixel(x, y).unwrap()) {
-                let start = x;
-                while x < img.width && is_black(img.pixel(x, y).unwrap()) {
-                    x += 1;
-                }
-                if x - start >= MIN_EDGE {
-                    runs.push((y, start, x - 1));
-                }
-            } else {
-                x += 1;
-            }
-        }
-    }
-    // Edges: runs on consecutive rows with the same extent, two rows thick.
-    let mut edges: Vec<(u32, u32, u32)> = Vec::new();
-    for &(y, a, b) in &runs {
-        let continues = edges
-            .iter()
-            .any(|&(ey, ea, eb)| ey + 1 == y && ea == a && eb == b);
-        if !continues {
-            edges.push((y, a, b));
-        }
-    }
-    let mut out = Vec::new();
-    let mut used = vec![false; edges.len()];
-    for i in 0..edges.len() {
-        if used[i] {
-            continue;
-        }
-        let (y0, a, b) = edges[i];
-        if let Some(j) =
-            (i + 1..edges.len()).find(|&j| !used[j] && edges[j].1 == a && edges[j].2 == b)
-        {
-            used[i] = true;
-            used[j] = true;
-            let y1 = edges[j].0;
-            // The frame's vertical edges: check both are there, so a flat
-            // black curve is never taken for a frame.
-            let side = |x: u32| (y0..=y1 + 1).all(|y| is_black(img.pixel(x, y).unwrap()));
-            assert!(
-                side(a) && side(a + 1) && side(b - 1) && side(b),
-                "no vertical edges at {a}, {b}"
-            );
-            out.push(Frame {
-                left: f64::from(a + 1),
-                right: f64::from(b),
-                top: f64::from(y0 + 1),
-                bottom: f64::from(y1 + 1),
-            });
-        }
-    }
-    out.sort_by(|p, q| (p.top, p.left).partial_cmp(&(q.top, q.left)).unwrap());
-    out
-}
-
-/// The pixels of colour `c` inside `f`.
-fn pixels_of(img: &Raster, f: &Frame, c: Rgb) -> Vec<(u32, u32)> {
-    let mut out = Vec::new();
-    for y in 0..img.height {
-        for x in 0..img.width {
-            if f.inside(x, y) && is_color(img.pixel(x, y).unwrap(), c) {
-                out.push((x, y));
-            }
-        }
-    }
-    out
-}
-
-/// The highest pixel (smallest row) of colour `c` in column `x` of `f`.
-fn top_in_column(img: &Raster, f: &Frame, c: Rgb, x: u32) -> Option<u32> {
-    (0..img.height).find(|&y| f.inside(x, y) && is_color(img.pixel(x, y).unwrap(), c))
-}
-
-/// Mean of pixel positions.
-fn mean(v: impl Iterator<Item = u32>) -> f64 {
-    let (mut s, mut n) = (0.0, 0.0);
-    for x in v {
-        s += f64::from(x);
-        n += 1.0;
-    }
-    s / n
-}
-
-fn assert_near(what: &str, found: f64, expected: f64) {
-    assert!(
-        (found - expected).abs() <= PIXEL_TOL,
-        "{what}: found at pixel {found}, the data puts it at {expected}"
-    );
-}
+use nap_plot::{
+    chart_svg, rasterize, six_panel_svg, Band, Chart, Series, Summary, TestTraces, YScale,
+    CHART_SIZE, HIC15_COLOR, RESULTANT_COLOR, X_COLOR, Y_COLOR, Z_COLOR,
+};
 
 /// `peak * sin(pi (t - t0) / width)` inside the pulse, zero outside.
 fn half_sine(t: &[f64], t0: f64, width: f64, peak: f64) -> Vec<f64> {
@@ -178,16 +34,6 @@ fn half_sine(t: &[f64], t0: f64, width: f64, peak: f64) -> Vec<f64> {
 
 fn grid(n: usize, dt: f64) -> Vec<f64> {
     (0..n).map(|i| i as f64 * dt).collect()
-}
-
-/// The centre of the pixels of the topmost row among `px`: the curve's
-/// highest point. On a stroke two pixels thick, the data point lies on the
-/// boundary below that row: one pixel lower than the row's index, counted as
-/// the row + 1.
-fn apex(px: &[(u32, u32)]) -> (f64, f64) {
-    let top = px.iter().map(|p| p.1).min().expect("curve not drawn");
-    let x = mean(px.iter().filter(|p| p.1 == top).map(|p| p.0));
-    (x, f64::from(top) + 1.0)
 }
 
 #[test]

@@ -1,32 +1,12 @@
 //! Helpers shared by nap-core's integration tests: an independent rigid-body
-//! simulation of the nine sensors and the printed Figure 2-2.
-#![allow(dead_code)]
+//! simulation of the nine sensors (its sensor outputs and generator are
+//! `nap_core::testing`, which the nap9 tool's tests use too) and the printed
+//! Figure 2-2.
 
+#![allow(dead_code, unused_imports)]
+
+pub use nap_core::testing::{sensor_outputs, Rng};
 use nap_core::{ErrorTerms, Sensor, Vec3, Vec6};
-
-/// What the nine accelerometers of `t` report on a rigid body whose origin
-/// accelerates at `a0` (in/s^2), with angular acceleration `wdot` and angular
-/// velocity `w`: the full kinematics `a_P = a_O + wdot x r + w x (w x r)` at
-/// each sensor's true position, and the sensor model A1-23..A1-25. Written
-/// here from the physics alone, independent of nap-core's coefficient code.
-pub fn sensor_outputs(t: &ErrorTerms, a0: Vec3, wdot: Vec3, w: Vec3) -> [f64; 9] {
-    let mut out = [0.0; 9];
-    for s in Sensor::ALL {
-        let i = s.location();
-        let j = s.direction();
-        let mut r = Vec3::new(t.s(i, j, 1), t.s(i, j, 2), t.s(i, j, 3));
-        if i > 0 {
-            r[i - 1] += t.arms.of(i);
-        }
-        let a = a0 + wdot.cross(&r) + w.cross(&w.cross(&r));
-        let mut q = t.e(i, j, 0) + a[j - 1];
-        for k in 1..=3 {
-            q += t.e(i, j, k) * a[k - 1];
-        }
-        out[s.row()] = q;
-    }
-    out
-}
 
 /// The package's six outputs from its nine sensors: A1-17..A1-19 (angular)
 /// and Appendix A3 (linear = the origin sensors).
@@ -91,39 +71,6 @@ pub fn kinematic_coefficients(t: &ErrorTerms) -> [[f64; 13]; 6] {
         }
     }
     c
-}
-
-/// A small deterministic generator (xorshift) so tests need no extra crate.
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in [-1, 1).
-    pub fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    /// A vector with components uniform in [-scale, scale).
-    pub fn vec3(&mut self, scale: f64) -> Vec3 {
-        Vec3::new(self.uniform(), self.uniform(), self.uniform()) * scale
-    }
-    /// Error terms with biases up to `bias`, sensitivities up to `eps` and
-    /// location errors up to `delta`, on arms `arms`.
-    pub fn error_terms(&mut self, bias: f64, eps: f64, delta: f64, arms: [f64; 3]) -> ErrorTerms {
-        let mut t = ErrorTerms::perfect(1.0);
-        t.arms = nap_core::Arms(arms);
-        for row in t.rows.iter_mut() {
-            row[0] = bias * self.uniform();
-            for v in &mut row[1..4] {
-                *v = eps * self.uniform();
-            }
-            for v in &mut row[4..7] {
-                *v = delta * self.uniform();
-            }
-        }
-        t
-    }
 }
 
 /// Appendix B Figure 2-2 as printed (report lines 5771-5876, CREATMAT of

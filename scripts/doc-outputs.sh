@@ -13,4 +13,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
-NAP_BLESS=1 cargo test --quiet --test doc_outputs -- quoted_outputs_are_what_the_commands_print
+NAP_BLESS=1 cargo test --quiet -p nap --test tests -- doc_outputs::quoted_outputs_are_what_the_commands_print

@@ -44,19 +44,20 @@ cargo build --quiet --bins
 mkdir -p "$work/bin-new"
 for t in $tools; do cp -p "target/debug/$t" "$work/bin-new/$t"; done
 tests=$(cargo test -p nap --no-run 2>&1 | sed -n 's/.*Executable tests\/.*(\(.*\))/\1/p')
-if [ -n "${SAME_OUTPUT_TESTS:-}" ]; then
-  # Only these test files (their names without .rs, e.g. "napfld hostile"):
-  # the recording keeps a copy of every invocation's directory, which for
-  # the whole suite takes tens of GB.
-  keep=""
-  for b in $tests; do
-    for n in $SAME_OUTPUT_TESTS; do
-      case $(basename "$b") in "$n"-*) keep="$keep $b" ;; esac
-    done
-  done
-  tests=$keep
-fi
 [ -n "$tests" ] || { echo "no CLI test binaries found" >&2; exit 2; }
+# The tests to run: all of them, or only those of these modules of the test
+# binary (the files of tests/ without .rs, e.g. "napfld hostile"; a test's
+# name starts with its module's): the recording keeps a copy of every
+# invocation's directory, which for the whole suite takes tens of GB.
+only=()
+if [ -n "${SAME_OUTPUT_TESTS:-}" ]; then
+  for n in $SAME_OUTPUT_TESTS; do
+    mapfile -t -O "${#only[@]}" only < <(for b in $tests; do "$b" --list --format terse; done |
+      sed -n "s/^\($n::[^ ]*\): test\$/\1/p")
+  done
+  [ "${#only[@]}" -gt 0 ] || { echo "no tests in the modules $SAME_OUTPUT_TESTS" >&2; exit 2; }
+  only=(--exact "${only[@]}")
+fi
 
 # 1. Record: each tool is a wrapper that saves its invocation, then runs
 #    BASE's tool.
@@ -89,9 +90,9 @@ echo "recording the invocations of the CLI tests" >&2
 # A test of behaviour the working tree adds fails against BASE's tools; its
 # invocations are recorded all the same (the harness runs every test), and
 # the replay below shows how they differ. The failing tests are named.
-for b in $tests; do "$b" --quiet < /dev/null > "$work/test.log" 2>&1 || {
+for b in $tests; do "$b" --quiet "${only[@]}" < /dev/null > "$work/test.log" 2>&1 || {
   echo "tests failing with $base's tools (recorded all the same): $b" >&2
-  grep -E '^    [a-z_:]+$' "$work/test.log" | sed 's/^    /  /' >&2 || true; }
+  grep -E '^    [a-z0-9_:]+$' "$work/test.log" | sed 's/^    /  /' >&2 || true; }
 done
 for t in $tools; do mv -f "$saved/$t" "target/debug/$t"; done
 compgen -G "$work/rec/*/tool" > /dev/null || { echo "nothing was recorded" >&2; exit 2; }

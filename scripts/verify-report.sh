@@ -68,7 +68,7 @@ tolerances of the nine accelerometers propagated to the standard
 deviations of the coefficients A0..A12 of the uncorrected `wdot_x`,
 A-64..A-76), is reproduced by a test rather than by runs of the tools: its
 table is [VERIFICATION-APPENDIX-A.md](VERIFICATION-APPENDIX-A.md), which
-`cargo test -p nap-core --test appendix_a` checks (and rewrites with
+`cargo test -p nap-core --test tests -- appendix_a::` checks (and rewrites with
 `NAP_BLESS=1`), with what the printed values need and where they slip
 (docs/DEVIATIONS.md, sections 18-20; docs/UNCERTAINTY.md).
 

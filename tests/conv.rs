@@ -2,9 +2,7 @@
 //! column is exactly the trace's column (bit-identical f64), whatever the
 //! layout, however the parameter is named.
 
-mod common;
-
-use common::{parse_csv, test6_lab, Dir};
+use crate::common::{parse_csv, test6_lab, Dir};
 
 const NAMES: [&str; 16] = [
     "time", "wx", "wy", "wz", "rx", "ry", "rz", "wdotx", "wdoty", "wdotz", "qdotx", "qdoty",

@@ -1,9 +1,7 @@
 //! creatmat through the built binary: the shipped matrices, stdin, and
 //! malformed files.
 
-mod common;
-
-use common::{assert_fails, testdata, Dir};
+use crate::common::{assert_fails, testdata, Dir};
 use nap_core::Mat6;
 
 const ALL: [&str; 19] = [

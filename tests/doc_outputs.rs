@@ -36,9 +36,7 @@
 //! text and what the command printed. `NAP_BLESS=1` (or
 //! `scripts/doc-outputs.sh`) rewrites the blocks instead.
 
-mod common;
-
-use common::{bin_dir, root};
+use crate::common::{bin_dir, root};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

@@ -3,10 +3,9 @@
 //! --samples), naplab cannot tell the two apart, and UDS-1992 channels bring
 //! their own interval, time base and units.
 
-mod common;
-
+use crate::common;
+use crate::common::{data_lines, erterm, parse_rows, uds_channel, Dir};
 use approx::assert_relative_eq;
-use common::{data_lines, erterm, parse_rows, uds_channel, Dir};
 use nap_core::constants::G;
 use nap_core::Vec6;
 use nap_io::experimental::write_experimental;

@@ -17,9 +17,8 @@
 //!   naplab and napfld output to the 4-value form, and unequal arms reach
 //!   the coefficients in their places.
 
-mod common;
-
-use common::{fails_in, ok_in, root, run_in, uds_channel, Run};
+use crate::common;
+use crate::common::{fails_in, ok_in, root, run_in, uds_channel, Run};
 use nap_core::constants::G;
 use nap_core::decimal::UniformTimes;
 use nap_core::testing::{sensor_outputs, Rng};

@@ -6,9 +6,7 @@
 //! named; and a fitted file must correct the report's Test 6 as well as
 //! creatmat's.
 
-mod common;
-
-use common::{erterm, ok_in, run_in, Run, TEST6_PULSES};
+use crate::common::{erterm, ok_in, run_in, Run, TEST6_PULSES};
 use std::fs;
 use std::path::{Path, PathBuf};
 

@@ -2,9 +2,8 @@
 //! back in its own format, against the SAE J211-1 Appendix C filter written
 //! out in this file; the zero offset and the end treatments; bad input.
 
-mod common;
-
-use common::{erterm, parse_csv, uds_channel, Dir};
+use crate::common;
+use crate::common::{erterm, parse_csv, uds_channel, Dir};
 use nap_io::uds::{read_uds, NumForm};
 use std::f64::consts::{PI, SQRT_2};
 

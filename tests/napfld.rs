@@ -1,9 +1,8 @@
 //! napfld through the built binaries: the report's verification runs, the
 //! residual table, and bad input.
 
-mod common;
-
-use common::{assert_fails, testdata, Dir, TEST6_PULSES};
+use crate::common;
+use crate::common::{assert_fails, testdata, Dir, TEST6_PULSES};
 use nap_core::constants::G;
 use nap_core::TraceSample;
 use nap_io::TraceReader;
@@ -498,7 +497,7 @@ mod at_point {
 /// `--isomme`: the corrected outputs as an ISO-MME test (docs/FORMATS.md
 /// "ISO-MME out").
 mod isomme_out {
-    use super::common::{testdata, Dir};
+    use crate::common::{testdata, Dir};
     use nap_io::isomme::{Fill, IsoTest};
 
     fn lab(dir: &Dir) {
@@ -540,7 +539,7 @@ mod isomme_out {
                 args.extend(["--at", "1,0,-2"]);
             }
             dir.run("napfld", &args).quiet_ok();
-            let rows = super::common::csv_rows(&dir.read("fld.csv"));
+            let rows = crate::common::csv_rows(&dir.read("fld.csv"));
             let mut t = IsoTest::open(&dir.join(target)).unwrap();
             let fine = if at { "00" } else { "CG" };
             // (code, trace column)

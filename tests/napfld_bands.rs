@@ -5,9 +5,7 @@
 //! package's coefficients, the true motion lies inside the nominal +-2 sd
 //! at the normal rate (a binomial bound derived here).
 
-mod common;
-
-use common::{csv_rows, parse_csv, Dir};
+use crate::common::{csv_rows, parse_csv, Dir};
 use nap_core::calib::Normal;
 use nap_core::uncertainty::{SensorTolerance, Tolerances};
 use nap_core::Arms;

@@ -3,9 +3,7 @@
 //! here), CSV and JSON, the frame and the BrIC sets, stdin and the report
 //! layout, reading the summary back, and bad input.
 
-mod common;
-
-use common::{erterm, parse_csv, Dir};
+use crate::common::{erterm, parse_csv, Dir};
 use nap_core::criteria::SUMMARY_FIELDS;
 use std::f64::consts::PI;
 

@@ -1,8 +1,7 @@
 //! naplab through the built binary.
 
-mod common;
-
-use common::{assert_fails, csv_rows, testdata, Dir};
+use crate::common;
+use crate::common::{assert_fails, csv_rows, testdata, Dir};
 use nap_io::{TraceReader, TRACE_NAMES};
 
 fn lab(d: &Dir, args: &[&str]) -> String {

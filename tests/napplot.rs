@@ -14,9 +14,8 @@
 //! it), a data point (t, v) belongs at
 //! `x = left + (t - t0) / (t1 - t0) * (right - left)`, likewise for y.
 
-mod common;
-
-use common::{test6_lab, Dir};
+use crate::common;
+use crate::common::{test6_lab, Dir};
 use nap_plot::testing::{
     apex, apex_of_width, assert_near, frames, pixels_of, top_in_column, Frame, PIXEL_TOL,
 };

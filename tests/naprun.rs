@@ -9,9 +9,8 @@
 //! * a failing test among good ones: its message, exit 1, the others' rows;
 //! * the messages of failing descriptions, exactly.
 
-mod common;
-
-use common::{root, Dir};
+use crate::common;
+use crate::common::{root, Dir};
 use nap_core::{Coefficients, SystemMatrices, Vec3};
 use nap_io::read_error_terms_path;
 use std::collections::BTreeMap;

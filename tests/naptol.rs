@@ -1,9 +1,7 @@
 //! naptol through the built binary: Appendix A's example, the three methods,
 //! per-sensor tolerances, a nominal file, and bad input.
 
-mod common;
-
-use common::{testdata, Dir};
+use crate::common::{testdata, Dir};
 use nap_core::constants::G;
 use nap_core::uncertainty::{coefficient_index, CoefficientCovariance};
 use nap_core::Channel;

@@ -2,9 +2,7 @@
 //! error matrix to a corrected trace, closed pipes, and every tool's --help
 //! example on the shipped testdata.
 
-mod common;
-
-use common::{assert_no_panic, parse_csv, test6_lab, Dir};
+use crate::common::{assert_no_panic, parse_csv, test6_lab, Dir};
 
 /// The README chain: error matrix -> coefficients -> corrected lab run ->
 /// one parameter.

@@ -11,9 +11,7 @@
 //!   `cargo` that records its arguments instead of building. Each command
 //!   must succeed, and the checkout must hold no new file afterwards.
 
-mod common;
-
-use common::{bin_dir, root};
+use crate::common::{bin_dir, root};
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Stdio};

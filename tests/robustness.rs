@@ -5,9 +5,8 @@
 //! panic, and no file left behind: neither the `-o` output nor a stray
 //! `.nap-*.tmp` (the directory listing is compared before and after).
 
-mod common;
-
-use common::{erterm, Dir, Run, TEST6};
+use crate::common;
+use crate::common::{erterm, Dir, Run, TEST6};
 
 /// Longer than any reader accepts (nap_io::numbers::MAX_LINE is 1 MiB).
 const HUGE: usize = (1 << 20) + 100;

@@ -2,9 +2,8 @@
 //! against its data README, the three number forms against each other, and
 //! each kind of damaged file against its message, exit code and output file.
 
-mod common;
-
-use common::{exe, root, run_in};
+use crate::common;
+use crate::common::{exe, root, run_in};
 use std::fs;
 use std::path::PathBuf;
 use std::process::{Command, Stdio};

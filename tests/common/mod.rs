@@ -1,10 +1,8 @@
 //! Shared helpers of the CLI tests: run a built tool in a fresh temporary
 //! directory, write fixtures, feed stdin on a thread (so a tool that writes
 //! a lot before it reads all its input cannot deadlock the test), and check
-//! exit codes, stderr and what a failed run left behind.
-//!
-//! Each test binary uses a different subset, hence the `allow`.
-#![allow(dead_code)]
+//! exit codes, stderr and what a failed run left behind. A module of the
+//! test binary (`tests/tests.rs`), which every other module uses.
 
 use std::fs;
 use std::io::Write;

@@ -4,7 +4,7 @@
 //! the file (and line, where the input has lines), no file left behind, the
 //! inputs unchanged.
 
-use super::common::{uds_channel, Dir};
+use crate::common::{uds_channel, Dir};
 use nap_io::uds::NumForm;
 
 /// Every file of the directory with its bytes.

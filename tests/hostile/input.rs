@@ -4,7 +4,7 @@
 //! off the grid is refused with its file and line, whole missing samples
 //! are taken with a warning.
 
-use crate::checks::{coefficients, fails, lab_trace, millis, seven, terms};
+use super::checks::{coefficients, fails, lab_trace, millis, seven, terms};
 use crate::common::{csv_rows, Dir, TEST6};
 
 /// `text` with the line that is exactly `from` (after its leading blanks)

@@ -30,9 +30,7 @@
 //!   asserted, and the table of docs/VERIFICATION-APPENDIX-A.md is
 //!   regenerated and compared (`NAP_BLESS=1` rewrites it).
 
-mod common;
-
-use common::{kinematic_coefficients, sensor_outputs, Rng};
+use crate::common::{kinematic_coefficients, sensor_outputs, Rng};
 use nap_core::constants::G;
 use nap_core::nine::Nine;
 use nap_core::uncertainty::{

@@ -14,9 +14,7 @@
 //!   model everywhere except the four slips listed in [`A1_2_SLIPS`]; one of
 //!   them (C2, a location-2 term over `2 rho_3`) only shows with unequal arms.
 
-mod common;
-
-use common::{sensor_outputs, Rng};
+use crate::common::{sensor_outputs, Rng};
 use nap_core::nine::Nine;
 use nap_core::{Arms, Channel, Coefficients, ErrorTerms, Model, Sensor, Vec3, Vec6};
 

@@ -4,9 +4,7 @@
 //! sensor model), with and without noise, and campaigns that leave terms
 //! undetermined.
 
-mod common;
-
-use common::{parse_erterm, Rng};
+use crate::common::{parse_erterm, Rng};
 use nap_core::calib::{
     fit, simulate, CalibError, Calibration, Campaign, Noise, Normal, Record, RECORD_PREFERENCE,
 };

@@ -2,10 +2,8 @@
 //! by hand below), against the printed Figure 2-2, and against rigid-body
 //! kinematics simulated independently in `common`.
 
-mod common;
-
+use crate::common::{figure_2_2, kinematic_coefficients, package_outputs, sensor_outputs, Rng};
 use approx::assert_relative_eq;
-use common::{figure_2_2, kinematic_coefficients, package_outputs, sensor_outputs, Rng};
 use nap_core::constants::G;
 use nap_core::{Coefficients, ErrorTerms, Model, SystemMatrices, Vec3, Vec6};
 

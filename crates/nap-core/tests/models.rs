@@ -1,8 +1,6 @@
 //! The laboratory and field models against closed forms and each other.
 
-mod common;
-
-use common::parse_erterm;
+use crate::common::parse_erterm;
 
 use approx::assert_relative_eq;
 use nap_core::constants::G;

@@ -13,9 +13,7 @@
 //!   angular model) the residual is the neglected `delta*epsilon` products,
 //!   so it falls as the square of the error size (ratio 4 per halving).
 
-mod common;
-
-use common::{sensor_outputs, Rng};
+use crate::common::{sensor_outputs, Rng};
 use nap_core::nine::Nine;
 use nap_core::{Arms, Coefficients, ErrorTerms, Model, SystemMatrices, Vec3, Vec6};
 

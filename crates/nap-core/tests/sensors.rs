@@ -4,9 +4,8 @@
 //! with; and the zeroed system matrices (`SystemMatrices::zeroed`) against
 //! zeroing done by hand.
 
-mod common;
-
-use common::Rng;
+use crate::common;
+use crate::common::Rng;
 use nap_core::nine::Nine;
 use nap_core::sensors::{sensor_outputs, sensor_position};
 use nap_core::{Coefficients, Model, Sensor, SystemMatrices, Vec3};

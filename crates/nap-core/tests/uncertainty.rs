@@ -14,9 +14,7 @@
 // formulas do.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
-
-use common::{kinematic_coefficients, Rng};
+use crate::common::{kinematic_coefficients, Rng};
 use nalgebra::DMatrix;
 use nap_core::calib::Normal;
 use nap_core::constants::G;

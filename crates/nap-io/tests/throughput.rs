@@ -1,7 +1,7 @@
 //! Throughput of the trace writer and readers. Not a timed assertion (that
 //! would fail on a busy machine); run by hand and read the numbers:
 //!
-//! `cargo test --release -p nap-io --test throughput -- --ignored --nocapture`
+//! `cargo test --release -p nap-io --test tests -- throughput:: --ignored --nocapture`
 
 use nap_core::{TraceSample, Vec3, Vec6};
 use nap_io::{RawTraceReader, ReportHeader, TraceFormat, TraceReader, TraceWriter};

@@ -3,8 +3,6 @@
 //! `nap_core::testing`, which the nap9 tool's tests use too) and the printed
 //! Figure 2-2.
 
-#![allow(dead_code, unused_imports)]
-
 pub use nap_core::testing::{sensor_outputs, Rng};
 use nap_core::{ErrorTerms, Sensor, Vec3, Vec6};
 

@@ -5,9 +5,6 @@
 //! left behind, and that the inputs are unchanged. One module per area, so
 //! that each can grow on its own.
 
-#[path = "../common/mod.rs"]
-mod common;
-
 mod channels;
 mod checks;
 mod criteria;

@@ -999,7 +999,7 @@ fn help_example_runs_on_the_shipped_data_and_recovers_the_truth() {
 
 // ---------------------------------------------------------------------------
 // Every channel spec: ISO-MME (by code in a folder, a .mme, a zip; a channel
-// file), CSV columns; NOVALUE, units; processing; the slips of issue 11.
+// file), CSV columns; NOVALUE, units; processing; a newcomer's slips.
 
 /// The ISO codes of the nine channels of testdata/series (its `.chn`).
 const T01_CODES: [&str; 9] = [
@@ -1476,9 +1476,9 @@ fn a_long_sample_interval_is_warned_about() {
     .quiet_ok();
 }
 
-/// stdin can feed one whole channel; two would get the same data (issue 11
-/// item 15): refused as a usage error, as expfile does. Columns of one
-/// 7-column stream may share it.
+/// stdin can feed one whole channel; two would get the same data: refused
+/// as a usage error, as expfile does. Columns of one 7-column stream may
+/// share it.
 #[test]
 fn stdin_for_two_whole_channels_is_refused() {
     let dir = tempfile::tempdir().unwrap();

@@ -335,7 +335,7 @@ fn the_test_page_puts_each_resultant_above_its_components() {
     }
 }
 
-/// napinj's header row (DESIGN.md).
+/// napinj's header row (docs/FORMATS.md, "The summary").
 const SUMMARY_HEAD: &str = "record,hic15,hic15_t1,hic15_t2,hic36,hic36_t1,hic36_t2,a_peak_g,\
     a_peak_t,a3ms_g,wdot_peak,wdot_peak_t,w_peak,w_peak_t,wx_peak,wy_peak,wz_peak,bric,damage";
 
@@ -848,7 +848,7 @@ fn a_series_page_holds_the_summary_table_and_each_tests_page_as_drawn_alone() {
     assert!(!dir.join("bad.html").exists());
 }
 
-// --- Bands (issue 15): a trace with napfld --covariance's sd columns ------
+// --- Bands (docs/UNCERTAINTY.md): napfld --covariance's sd columns ---------
 
 /// The 25-column header of a trace with bands (docs/FORMATS.md, "With
 /// bands"), written out here rather than taken from nap-io.

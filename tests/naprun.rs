@@ -1,4 +1,5 @@
-//! naprun (issue 13 section 4): test descriptions run in one process.
+//! naprun (docs/FORMATS.md, "What naprun does with a description"): test
+//! descriptions run in one process.
 //!
 //! * the same numbers as the shell pipeline of the separate tools (napcfc
 //!   on each raw channel | nap9 | napfld with the zeroed coefficients |

@@ -1,4 +1,4 @@
-//! The shipped example series (`testdata/series`, issue 13 section 5):
+//! The shipped example series (`testdata/series`, described in its README):
 //!
 //! * its provenance: regenerating it with `nap::series` (what
 //!   `examples/simulate_series.rs` runs) writes the shipped files byte for

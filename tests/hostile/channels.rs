@@ -1,9 +1,9 @@
 //! Channel readers: bounded reads of hostile files, streaming channels, and
-//! the slips of nine-channel and channel-file inputs (issue 11 items 9, 15,
-//! 16; issue 13's ISO-MME and CSV channels). Each case: exit 1, one line
-//! naming the file (and line, where the input has lines), nothing left
-//! behind, the inputs unchanged; and for the streaming tools, nothing on
-//! stdout (every file is checked before the first output line).
+//! the slips of nine-channel and channel-file inputs (ISO-MME and CSV
+//! channels among them: docs/FORMATS.md, "Channel specs"). Each case: exit
+//! 1, one line naming the file (and line, where the input has lines),
+//! nothing left behind, the inputs unchanged; and for the streaming tools,
+//! nothing on stdout (every file is checked before the first output line).
 
 use crate::common::{exe, spawn_in, Dir};
 use std::collections::BTreeMap;
@@ -296,11 +296,11 @@ fn files_of_other_tools_say_which_tool_reads_them() {
     );
 }
 
-/// An output that is one of the files a channel spec reads (issue 11 item
-/// 1 for channel specs): the file of `FILE` and of a column, the `.mme`,
-/// the listing and the channel files of an ISO-MME test named by its
-/// folder, and a zip. Refused before anything is read (the test's files
-/// need not even be valid), every file unchanged.
+/// An output that is one of the files a channel spec reads (docs/FORMATS.md,
+/// "Inputs are never overwritten"): the file of `FILE` and of a column, the
+/// `.mme`, the listing and the channel files of an ISO-MME test named by its
+/// folder, and a zip. Refused before anything is read (the test's files need
+/// not even be valid), every file unchanged.
 #[test]
 fn an_output_that_a_channel_spec_reads_is_refused() {
     let dir = Dir::new();

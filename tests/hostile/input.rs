@@ -1,6 +1,6 @@
 //! napfld's measured input: non-uniform and malformed records. napfld
-//! applies the uniformity rule of docs/FORMATS.md (issue 11, item 11) to
-//! its `--input` in every layout, through the same code as naplab: a stamp
+//! applies the uniformity rule of docs/FORMATS.md ("The uniformity rule")
+//! to its `--input` in every layout, through the same code as naplab: a stamp
 //! off the grid is refused with its file and line, whole missing samples
 //! are taken with a warning.
 

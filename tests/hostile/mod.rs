@@ -1,4 +1,4 @@
-//! Hostile inputs and a newcomer's slips (issue 11), through the built tools.
+//! Hostile inputs and a newcomer's slips, through the built tools.
 //!
 //! Every case asserts the exit code, that the message names the file (and
 //! line, where the input has lines), that no temporary or output file is

@@ -111,7 +111,7 @@ fn scale_factor_errors() {
             ("CA10", s / (2.0 * R)),
         ],
     );
-    // E022, E033: BL11 and CL12 (DESIGN: "BL11 = E022, CL12 = E033").
+    // E022, E033: BL11 and CL12 (Figure 2-2: BL11 = E022, CL12 = E033).
     let k = Coefficients::from_error_terms(&one(0, 2, 2, s), Model::Exact);
     assert_only(
         &k,

@@ -1,4 +1,5 @@
-//! Tolerances -> coefficient uncertainty (`nap_core::uncertainty`, issue 15).
+//! Tolerances -> coefficient uncertainty (`nap_core::uncertainty`,
+//! docs/UNCERTAINTY.md).
 //!
 //! * the Jacobian and Hessians against the independent rigid-body simulation
 //!   of `common` (the model is quadratic in the error terms, so single-term

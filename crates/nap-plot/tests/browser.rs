@@ -1,5 +1,6 @@
-//! `index.html` in a real browser (issue 14 part 3): headless Chromium loads
-//! the page, takes a screenshot, and dumps the DOM after the scripts ran.
+//! `index.html` in a real browser (scripts/html-check.sh): headless
+//! Chromium loads the page, takes a screenshot, and dumps the DOM after the
+//! scripts ran.
 //!
 //! Passes when
 //! - the screenshot is not blank: a fair share of non-white pixels, and the

@@ -1,6 +1,6 @@
 //! Bad input gives a typed error naming the chart and the series, and no
-//! picture (issue 14 part 4): an empty series, NaN, a time range with no
-//! data, and the other ways a chart can be wrong.
+//! picture (`nap_plot::PlotError`): an empty series, NaN, a time range with
+//! no data, and the other ways a chart can be wrong.
 
 use nap_plot::{
     chart_svg, page_svg, rasterize, six_panel, svg_to_png, Band, Chart, Page, PlotError, Series,

@@ -34,4 +34,5 @@ mod pipeline;
 mod readme;
 mod robustness;
 mod series;
+mod test_files;
 mod uds2ascii;

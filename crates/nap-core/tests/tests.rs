@@ -6,6 +6,8 @@
 mod common;
 
 mod appendix_a;
+mod appendix_a2;
+mod appendix_a_section4;
 mod arms;
 mod bands;
 mod calib;

@@ -2,8 +2,8 @@
 //! through creatmat, naplab and napfld.
 //!
 //! The sensors are simulated independently of the lab model by
-//! `crates/nap-core/tests/common` (full kinematics at each sensor's true
-//! position, the sensor model A1-23..A1-25):
+//! `nap_core::testing` (full kinematics at each sensor's true position, the
+//! sensor model A1-23..A1-25):
 //!
 //! * ideal sensors, equal and unequal arms, |w| up to 3000 rad/s: nap9 gives
 //!   the true angular and linear accelerations to 1e-9 relative at every
@@ -17,18 +17,15 @@
 //!   naplab and napfld output to the 4-value form, and unequal arms reach
 //!   the coefficients in their places.
 
-mod common;
-#[path = "../crates/nap-core/tests/common/mod.rs"]
-mod sim;
-
-use common::{fails_in, ok_in, root, run_in, uds_channel, Run};
+use crate::common;
+use crate::common::{fails_in, ok_in, root, run_in, uds_channel, Run};
 use nap_core::constants::G;
 use nap_core::decimal::UniformTimes;
+use nap_core::testing::{sensor_outputs, Rng};
 use nap_core::{Arms, Coefficients, ErrorTerms, Model, Sensor, SystemMatrices, Vec3, Vec6};
 use nap_io::numbers::fmt_f64;
 use nap_io::trace::TraceReader;
 use nap_io::uds::NumForm;
-use sim::{sensor_outputs, Rng};
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -1002,7 +999,7 @@ fn help_example_runs_on_the_shipped_data_and_recovers_the_truth() {
 
 // ---------------------------------------------------------------------------
 // Every channel spec: ISO-MME (by code in a folder, a .mme, a zip; a channel
-// file), CSV columns; NOVALUE, units; processing; the slips of issue 11.
+// file), CSV columns; NOVALUE, units; processing; a newcomer's slips.
 
 /// The ISO codes of the nine channels of testdata/series (its `.chn`).
 const T01_CODES: [&str; 9] = [
@@ -1479,9 +1476,9 @@ fn a_long_sample_interval_is_warned_about() {
     .quiet_ok();
 }
 
-/// stdin can feed one whole channel; two would get the same data (issue 11
-/// item 15): refused as a usage error, as expfile does. Columns of one
-/// 7-column stream may share it.
+/// stdin can feed one whole channel; two would get the same data: refused
+/// as a usage error, as expfile does. Columns of one 7-column stream may
+/// share it.
 #[test]
 fn stdin_for_two_whole_channels_is_refused() {
     let dir = tempfile::tempdir().unwrap();

@@ -1,4 +1,5 @@
-//! naprun (issue 13 section 4): test descriptions run in one process.
+//! naprun (docs/FORMATS.md, "What naprun does with a description"): test
+//! descriptions run in one process.
 //!
 //! * the same numbers as the shell pipeline of the separate tools (napcfc
 //!   on each raw channel | nap9 | napfld with the zeroed coefficients |
@@ -9,9 +10,8 @@
 //! * a failing test among good ones: its message, exit 1, the others' rows;
 //! * the messages of failing descriptions, exactly.
 
-mod common;
-
-use common::{root, Dir};
+use crate::common;
+use crate::common::{root, Dir};
 use nap_core::{Coefficients, SystemMatrices, Vec3};
 use nap_io::read_error_terms_path;
 use std::collections::BTreeMap;

@@ -1,10 +1,10 @@
 //! napfld's measured input: non-uniform and malformed records. napfld
-//! applies the uniformity rule of docs/FORMATS.md (issue 11, item 11) to
-//! its `--input` in every layout, through the same code as naplab: a stamp
+//! applies the uniformity rule of docs/FORMATS.md ("The uniformity rule")
+//! to its `--input` in every layout, through the same code as naplab: a stamp
 //! off the grid is refused with its file and line, whole missing samples
 //! are taken with a warning.
 
-use crate::checks::{coefficients, fails, lab_trace, millis, seven, terms};
+use super::checks::{coefficients, fails, lab_trace, millis, seven, terms};
 use crate::common::{csv_rows, Dir, TEST6};
 
 /// `text` with the line that is exactly `from` (after its leading blanks)

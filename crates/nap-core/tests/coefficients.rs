@@ -2,10 +2,8 @@
 //! by hand below), against the printed Figure 2-2, and against rigid-body
 //! kinematics simulated independently in `common`.
 
-mod common;
-
+use crate::common::{figure_2_2, kinematic_coefficients, package_outputs, sensor_outputs, Rng};
 use approx::assert_relative_eq;
-use common::{figure_2_2, kinematic_coefficients, package_outputs, sensor_outputs, Rng};
 use nap_core::constants::G;
 use nap_core::{Coefficients, ErrorTerms, Model, SystemMatrices, Vec3, Vec6};
 
@@ -113,7 +111,7 @@ fn scale_factor_errors() {
             ("CA10", s / (2.0 * R)),
         ],
     );
-    // E022, E033: BL11 and CL12 (DESIGN: "BL11 = E022, CL12 = E033").
+    // E022, E033: BL11 and CL12 (Figure 2-2: BL11 = E022, CL12 = E033).
     let k = Coefficients::from_error_terms(&one(0, 2, 2, s), Model::Exact);
     assert_only(
         &k,

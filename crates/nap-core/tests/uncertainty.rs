@@ -1,4 +1,5 @@
-//! Tolerances -> coefficient uncertainty (`nap_core::uncertainty`, issue 15).
+//! Tolerances -> coefficient uncertainty (`nap_core::uncertainty`,
+//! docs/UNCERTAINTY.md).
 //!
 //! * the Jacobian and Hessians against the independent rigid-body simulation
 //!   of `common` (the model is quadratic in the error terms, so single-term
@@ -14,9 +15,7 @@
 // formulas do.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
-
-use common::{kinematic_coefficients, Rng};
+use crate::common::{kinematic_coefficients, Rng};
 use nalgebra::DMatrix;
 use nap_core::calib::Normal;
 use nap_core::constants::G;

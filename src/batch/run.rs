@@ -25,6 +25,7 @@ use super::test::{process, write_outputs, Corrected};
 use anyhow::{bail, Context, Result};
 use nap_core::criteria::Summary;
 use nap_io::description::{read_description_path, Calibration, ChannelRef, TestDescription};
+use nap_io::isomme::TestPath;
 use nap_io::summary::{csv_header, read_csv_path, write_csv};
 use nap_plot::{six_panel_svg, TestSection, TestTraces};
 use rayon::prelude::*;
@@ -194,10 +195,8 @@ pub fn inputs(path: &Path, d: &TestDescription) -> Vec<PathBuf> {
             ChannelRef::Column { file, .. } => file,
         };
         // A test named by its .mme or .chn: its whole folder.
-        let p = match p.extension().and_then(|e| e.to_str()) {
-            Some(e) if matches!(e.to_ascii_lowercase().as_str(), "mme" | "chn") => {
-                p.parent().map_or(p.clone(), Path::to_path_buf)
-            }
+        let p = match TestPath::of(p) {
+            Some(TestPath::Mme | TestPath::Chn) => p.parent().map_or(p.clone(), Path::to_path_buf),
             _ => p.clone(),
         };
         if !v.contains(&p) {

@@ -48,8 +48,8 @@
 use crate::delimited::{ColumnRef, DelimitedOptions, TimeColumn};
 use crate::error::quote;
 use crate::isomme::{
-    check_pattern, is_channel_file_name, CodeError, CodeMap, Fill, IsoUnit, MapError, Quantity,
-    OUTPUT_NAMES, RAW_NAMES,
+    check_pattern, is_channel_file_name, is_test_path, CodeError, CodeMap, Fill, IsoUnit, MapError,
+    Quantity, OUTPUT_NAMES, RAW_NAMES,
 };
 use crate::numbers::fmt_f64;
 use nap_core::constants::MM_PER_IN;
@@ -1679,16 +1679,6 @@ impl Cx<'_> {
 fn numbers(v: &[f64]) -> String {
     let parts: Vec<String> = v.iter().map(|x| fmt_f64(*x)).collect();
     format!("[{}]", parts.join(", "))
-}
-
-/// A folder, or a file whose extension is `.mme`, `.chn` or `.zip`.
-fn is_test_path(p: &Path) -> bool {
-    p.is_dir()
-        || p.extension().is_some_and(|e| {
-            ["mme", "chn", "zip"]
-                .iter()
-                .any(|x| e.eq_ignore_ascii_case(x))
-        })
 }
 
 /// What a channel carries, looking at a file's name and first bytes.

@@ -56,7 +56,7 @@ mod units;
 pub use ascii::read_ascii;
 pub use lockstep::{Block, CfcSpec, Lockstep, Member, Processing};
 pub use seven::{read_seven_column, seven_index};
-pub use spec::{column_spec, is_test_path, parse_spec, spec_files, SpecError, SpecErrorKind};
+pub use spec::{column_spec, parse_spec, spec_files, SpecError, SpecErrorKind};
 pub use stream::{
     open_ref, open_refs, open_spec, open_specs, read_ref, read_specs, ChannelReader, ReadOptions,
     StreamTiming, CHUNK,

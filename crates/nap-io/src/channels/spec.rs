@@ -28,7 +28,7 @@
 
 use crate::delimited::{split_spec, ColumnRef};
 use crate::description::ChannelRef;
-use crate::isomme::check_pattern;
+use crate::isomme::{check_pattern, is_test_path, TestPath};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -101,17 +101,6 @@ impl fmt::Display for SpecError {
 }
 
 impl std::error::Error for SpecError {}
-
-/// Whether `p` names an ISO-MME test: a folder, or a `.mme`, `.chn` or
-/// `.zip` file.
-pub fn is_test_path(p: &Path) -> bool {
-    p.is_dir()
-        || p.extension().is_some_and(|e| {
-            ["mme", "chn", "zip"]
-                .iter()
-                .any(|x| e.eq_ignore_ascii_case(x))
-        })
-}
 
 /// Whether folder `dir` holds a `.mme` file (so is an ISO-MME test).
 fn holds_mme(dir: &Path) -> bool {
@@ -206,26 +195,18 @@ pub fn spec_files(spec: &str) -> Vec<PathBuf> {
     }
 }
 
-/// Whether `p`'s extension is `ext`, in any case.
-fn has_extension(p: &Path, ext: &str) -> bool {
-    p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
-}
-
 /// The files of the ISO-MME test `test` (see [`spec_files`]).
 fn test_files(test: &Path) -> Vec<PathBuf> {
     let parent = |p: &Path| match p.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let folder = if test.is_dir() {
-        test.to_path_buf()
-    } else if has_extension(test, "mme") {
-        parent(test)
-    } else if has_extension(test, "chn") {
-        parent(&parent(test))
-    } else {
+    let folder = match TestPath::of(test) {
+        Some(TestPath::Folder) => test.to_path_buf(),
+        Some(TestPath::Mme) => parent(test),
+        Some(TestPath::Chn) => parent(&parent(test)),
         // A zip: one file.
-        return vec![test.to_path_buf()];
+        Some(TestPath::Zip) | None => return vec![test.to_path_buf()],
     };
     let mut files = vec![test.to_path_buf()];
     let Ok(entries) = std::fs::read_dir(&folder) else {

@@ -42,8 +42,9 @@ pub use error::{IsoError, IsoParseError, TestError};
 pub use header::{is_novalue, same_key, split_line, Entry, Header, LABEL_WIDTH};
 pub use map::{CodeMap, MapError, OUTPUT_NAMES, RAW_NAMES};
 pub use read::{
-    is_channel_file_name, read_channel_bytes, read_channel_file, read_spec, IsoRef, IsoTest,
-    Listed, MemberSource, MAX_HEADER_BYTES, PROBE_BYTES, SAMPLE_LINE_BYTES, SLACK_LINES,
+    is_channel_file_name, is_test_path, read_channel_bytes, read_channel_file, read_spec, IsoRef,
+    IsoTest, Listed, MemberSource, TestPath, MAX_HEADER_BYTES, PROBE_BYTES, SAMPLE_LINE_BYTES,
+    SLACK_LINES,
 };
 pub use text::{decode, TextEncoding};
 pub use units::{IsoUnit, Quantity};

@@ -236,6 +236,46 @@ fn ext_is(path: &Path, ext: &str) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case(ext))
 }
 
+/// How a path names an ISO-MME test, told from what it is and its name
+/// alone (what it holds is [`IsoTest::open`]'s to check): the test's
+/// folder, its `.mme` or `.chn` file, or a `.zip` of it, the extension in
+/// any case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TestPath {
+    /// A folder (it should hold the `.mme`).
+    Folder,
+    /// The test's `.mme` file, in the test's folder.
+    Mme,
+    /// The channel listing `.chn`, in the test's `Channel` folder.
+    Chn,
+    /// A `.zip` of the test.
+    Zip,
+}
+
+impl TestPath {
+    /// How `p` names a test, or `None` when it names none (a channel file,
+    /// a CSV, a path that is neither a folder nor one of the three files).
+    pub fn of(p: &Path) -> Option<TestPath> {
+        if p.is_dir() {
+            Some(TestPath::Folder)
+        } else if ext_is(p, "mme") {
+            Some(TestPath::Mme)
+        } else if ext_is(p, "chn") {
+            Some(TestPath::Chn)
+        } else if ext_is(p, "zip") {
+            Some(TestPath::Zip)
+        } else {
+            None
+        }
+    }
+}
+
+/// Whether `p` names an ISO-MME test: a folder, or a `.mme`, `.chn` or
+/// `.zip` file ([`TestPath::of`]).
+pub fn is_test_path(p: &Path) -> bool {
+    TestPath::of(p).is_some()
+}
+
 /// Whether `path` names a channel file: its extension is all digits
 /// (`.001`).
 pub fn is_channel_file_name(path: &Path) -> bool {
@@ -705,8 +745,7 @@ impl IsoRef {
         let (path, code) = spec.rsplit_once(':')?;
         let code = check_pattern(code).ok()?;
         let p = Path::new(path);
-        let is_test = p.is_dir() || ext_is(p, "mme") || ext_is(p, "chn") || ext_is(p, "zip");
-        (p.exists() && is_test).then(|| IsoRef::Coded {
+        (p.exists() && is_test_path(p)).then(|| IsoRef::Coded {
             test: p.to_path_buf(),
             code,
         })

@@ -326,6 +326,21 @@ pub fn detect_delimiter(header: &str) -> u8 {
     best.0
 }
 
+/// The fields of one line of CSV, quotes and all, as the `csv` crate splits
+/// them (`None` if it finds none or the line is not well-formed CSV): for
+/// the CSV files read a line at a time, napinj's summary and the
+/// calibration manifest, whose lines come through [`crate::numbers::LineReader`]
+/// with its comments and line numbers.
+pub(crate) fn line_fields(line: &str) -> Option<csv::StringRecord> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(line.as_bytes())
+        .records()
+        .next()?
+        .ok()
+}
+
 /// Splits `spec` as `FILE:NAME` or `FILE:#K` at one of its colons, trying
 /// them from the last to the first and taking the first whose left part
 /// `exists` (so a path may hold colons, `C:\data\log.csv:ax`, and so may a

@@ -30,6 +30,7 @@
 //! ]
 //! ```
 
+use crate::delimited::line_fields;
 use crate::error::{quote, FormatError, ParseError};
 use crate::numbers::{parse_f64, LineReader};
 use crate::output::{display_name, open_input};
@@ -154,18 +155,6 @@ pub fn write_json(mut w: impl Write, rows: &[Summary]) -> io::Result<()> {
     w.flush()
 }
 
-/// The fields of one CSV line (`None` if the `csv` crate finds none or the
-/// line is not well-formed CSV).
-fn fields(line: &str) -> Option<csv::StringRecord> {
-    csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .from_reader(line.as_bytes())
-        .records()
-        .next()?
-        .ok()
-}
-
 /// Reads a CSV summary (as [`write_csv`] writes it); every problem names
 /// `name:line`. The header must be exactly [`SUMMARY_FIELDS`]; each row
 /// must have all 19 fields; a number field must be a finite number, or
@@ -177,7 +166,7 @@ pub fn read_csv(r: impl BufRead, name: &str) -> Result<Vec<Summary>, FormatError
     let mut out = Vec::new();
     while lines.next_data_line()? {
         let text = lines.text();
-        let Some(record) = fields(text) else {
+        let Some(record) = line_fields(text) else {
             return Err(lines.error(ParseError::Unexpected {
                 expected: format!("a row of {header}"),
                 found: format!("{:?}", quote(text)),

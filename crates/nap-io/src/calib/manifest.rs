@@ -6,6 +6,7 @@
 //! unquoted commas still reads, as all that lies between the first two
 //! fields and the last two. `file` is relative to the manifest's directory.
 
+use crate::delimited::line_fields;
 use crate::error::{quote, FormatError, ParseError};
 use crate::numbers::{fmt_f64, parse_f64, LineReader};
 use serde::{Deserialize, Serialize};
@@ -38,17 +39,6 @@ struct Row {
     description: String,
     frequency_hz: String,
     file: String,
-}
-
-/// The fields of one CSV line (`None` if the `csv` crate finds none).
-fn fields(line: &str) -> Option<csv::StringRecord> {
-    csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .from_reader(line.as_bytes())
-        .records()
-        .next()?
-        .ok()
 }
 
 /// A record's five fields, trimmed. A description written with unquoted
@@ -86,7 +76,7 @@ pub fn read_manifest(r: impl BufRead, name: &str) -> Result<Vec<ManifestEntry>, 
     let mut files: Vec<(String, u64)> = Vec::new();
     while lines.next_data_line()? {
         let text = lines.text().trim();
-        let Some(record) = fields(text) else {
+        let Some(record) = line_fields(text) else {
             return Err(lines.error(ParseError::Unexpected {
                 expected: format!("a row of {MANIFEST_HEADER}"),
                 found: format!("{text:?}"),

@@ -2,7 +2,8 @@
 //! with a header row, as data-acquisition systems export them.
 //!
 //! * **Reference**: `FILE:NAME` (the column whose header is NAME) or
-//!   `FILE:#K` (the K-th column, 1-based); [`parse_spec`].
+//!   `FILE:#K` (the K-th column, 1-based), split by [`split_spec`] (which
+//!   the channel-spec parser, `crate::channels::parse_spec`, uses).
 //! * **Delimiter**: given, or detected from the header row
 //!   ([`detect_delimiter`]): of tab, semicolon and comma, the one that
 //!   occurs most often outside double quotes; a tie goes to tab, then
@@ -34,7 +35,7 @@ use crate::error::quote;
 use crate::isomme::{IsoUnit, Quantity, MAX_SAMPLES, UNIFORM_SLACK};
 use crate::numbers::{fmt_f64, parse_f64, MAX_LINE};
 use std::io::{self, BufRead, BufReader, Read};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// Which column of the file.
@@ -285,14 +286,6 @@ pub enum DelimitedError {
         /// What the csv reader said.
         message: String,
     },
-    /// A reference `FILE:NAME` that names nothing.
-    #[error("{spec}: {reason}")]
-    Spec {
-        /// The reference.
-        spec: String,
-        /// Why.
-        reason: &'static str,
-    },
 }
 
 /// The delimiter of a header row (see the module notes).
@@ -359,25 +352,6 @@ pub fn split_spec(spec: &str, exists: impl Fn(&str) -> bool) -> Option<(&str, Co
         end = i;
     }
     None
-}
-
-/// Parses a tool's `FILE:NAME` / `FILE:#K` argument against the file
-/// system: the whole string is tried as a file first (and refused: a column
-/// must be named), then [`split_spec`] with "is a file".
-pub fn parse_spec(spec: &str) -> Result<(PathBuf, ColumnRef), DelimitedError> {
-    if Path::new(spec).is_file() {
-        return Err(DelimitedError::Spec {
-            spec: spec.to_string(),
-            reason: "names a file: add :NAME (a column's header) or :#K (its number, 1-based)",
-        });
-    }
-    match split_spec(spec, |p| Path::new(p).is_file()) {
-        Some((p, c)) => Ok((PathBuf::from(p), c)),
-        None => Err(DelimitedError::Spec {
-            spec: spec.to_string(),
-            reason: "no such file, and no FILE:NAME or FILE:#K with an existing file",
-        }),
-    }
 }
 
 /// A reader that refuses a line longer than [`MAX_LINE`] (the csv reader

@@ -104,13 +104,6 @@ impl TimeBase {
         (0..self.count()).map(|k| self.time(k)).collect()
     }
 
-    /// Whether a time column gives the times (then a stream's times come
-    /// with its values, and [`TimeBase::time`] is the uniform estimate
-    /// unless the column is in memory).
-    pub fn from_column(&self) -> bool {
-        self.column_first.is_some()
-    }
-
     /// The time of the first sample, exactly (a time column's own).
     pub fn first_time(&self) -> f64 {
         self.column_first.unwrap_or_else(|| self.times.at(0))

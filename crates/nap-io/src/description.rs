@@ -45,6 +45,7 @@
 //! The reader takes the text, not a path ([`read_description`]), so tests
 //! feed strings; [`read_description_path`] adds the file and its folder.
 
+use crate::channels::{ReadOptions, Unit};
 use crate::delimited::{ColumnRef, DelimitedOptions, TimeColumn};
 use crate::error::quote;
 use crate::isomme::{
@@ -231,44 +232,9 @@ pub enum DescriptionErrorKind {
 }
 
 /// One raw channel, as the toolchain's channel-spec syntax names it, with
-/// its path resolved against the description's folder.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum ChannelRef {
-    /// A channel file: ASCII, UDS-1992 (told apart by its first bytes) or
-    /// an ISO-MME channel file (`Channel/TEST.001`).
-    File(PathBuf),
-    /// A channel of an ISO-MME test (folder, `.mme`, `.chn` or `.zip`) by
-    /// its code or a pattern with `?` (`TEST/TEST.mme:11HEADCG00H3ACX?`).
-    IsoMme {
-        /// The test.
-        test: PathBuf,
-        /// The code or pattern (16 characters).
-        code: String,
-    },
-    /// A column of a delimited file with a header row (`log.csv:AX`,
-    /// `log.csv:#3`), read with [`Channels::delimited`].
-    Column {
-        /// The file.
-        file: PathBuf,
-        /// The column.
-        column: ColumnRef,
-    },
-}
-
-impl ChannelRef {
-    /// The spec string the toolchain's tools take for this channel:
-    /// `FILE`, `TEST:CODE`, `FILE:NAME` or `FILE:#K`.
-    pub fn spec(&self) -> String {
-        match self {
-            ChannelRef::File(p) => p.display().to_string(),
-            ChannelRef::IsoMme { test, code } => format!("{}:{code}", test.display()),
-            ChannelRef::Column { file, column } => match column {
-                ColumnRef::Name(n) => format!("{}:{n}", file.display()),
-                ColumnRef::Index(k) => format!("{}:#{k}", file.display()),
-            },
-        }
-    }
-}
+/// its path resolved against the description's folder: the channels'
+/// own reference, under the name this module gave it.
+pub use crate::channels::ChannelRef;
 
 /// The nine raw channels and how to read them.
 #[derive(Debug, Clone, PartialEq)]
@@ -302,6 +268,26 @@ impl Channels {
     /// The nine spec strings, in [`RAW_NAMES`] order.
     pub fn specs(&self) -> [String; 9] {
         std::array::from_fn(|i| self.refs[i].spec())
+    }
+}
+
+impl ReadOptions {
+    /// The options a test description gives its channels, and the unit of
+    /// those that carry none (ASCII files and CSV columns: the
+    /// description's `channels.unit`), for
+    /// [`Channel::values_in`](crate::channels::Channel::values_in). Defined
+    /// here, not with [`ReadOptions`]: the channels know nothing of
+    /// descriptions.
+    pub fn from_description(c: &Channels) -> (ReadOptions, Option<Unit>) {
+        let opts = ReadOptions {
+            fill: c.fill,
+            delimited: DelimitedOptions {
+                unit: None,
+                ..c.delimited.clone()
+            },
+            samples: c.samples.map(|n| usize::try_from(n).unwrap_or(usize::MAX)),
+        };
+        (opts, c.unit.map(Unit::from_iso))
     }
 }
 
@@ -2071,6 +2057,42 @@ impl TestDescription {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::channels::{read_ref, Source, Timing};
+
+    fn testdata(rel: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../testdata")
+            .join(rel)
+    }
+
+    /// The samples of an ISO-MME channel file as written (its header
+    /// lines hold a colon).
+    fn samples(path: &Path) -> Vec<f64> {
+        std::fs::read_to_string(path)
+            .unwrap()
+            .lines()
+            .filter(|l| !l.contains(':') && !l.trim().is_empty())
+            .map(|l| l.trim().parse().unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn a_description_reads_its_nine_channels() {
+        let d = read_description_path(&testdata("series/T01.toml")).unwrap();
+        let (opts, unit) = ReadOptions::from_description(&d.channels);
+        assert_eq!(unit, None);
+        assert_eq!(opts.fill, Fill::Refuse);
+        for (i, r) in d.channels.refs.iter().enumerate() {
+            let c = read_ref(r, &opts).unwrap();
+            let want = samples(&testdata(&format!("series/T01/Channel/T01.00{}", i + 1)));
+            assert_eq!(c.values, want, "channel {i}");
+            let Timing::Uniform(t) = c.timing else {
+                panic!("an implicit time base: {:?}", c.timing)
+            };
+            assert_eq!((t.first(), t.interval(), t.at(200)), (-0.02, 0.0001, 0.0));
+            assert!(matches!(c.source, Source::IsoMme { .. }));
+        }
+    }
 
     #[test]
     fn frames_parse_and_refuse_mirrors() {

@@ -24,10 +24,10 @@
 //! Two forms of a channel: [`ChannelReader`], the streaming form (its time
 //! base and length known when it is opened, its values read in chunks, so
 //! memory stays flat in the record's length), and [`Channel`], the values
-//! in memory (for small uses; [`ChannelReader::into_channel`]). A
-//! description's [`ChannelRef`](crate::description::ChannelRef) opens with
-//! [`open_ref`] / [`read_ref`]; a tool's spec strings with [`open_specs`] /
-//! [`read_specs`].
+//! in memory (for small uses; [`ChannelReader::into_channel`]). A parsed
+//! spec, a [`ChannelRef`] (what a test description's channels are), opens
+//! with [`open_ref`] / [`read_ref`]; a tool's spec strings with
+//! [`open_specs`] / [`read_specs`].
 //!
 //! [`Unit`] converts units to the toolchain's in/s^2 and rad/s^2, and
 //! [`time_base`] / [`time_base_of`] line several channels up on one
@@ -56,7 +56,7 @@ mod units;
 pub use ascii::read_ascii;
 pub use lockstep::{Block, CfcSpec, Lockstep, Member, Processing};
 pub use seven::{read_seven_column, seven_index};
-pub use spec::{column_spec, parse_spec, spec_files, SpecError, SpecErrorKind};
+pub use spec::{column_spec, parse_spec, spec_files, ChannelRef, SpecError, SpecErrorKind};
 pub use stream::{
     open_ref, open_refs, open_spec, open_specs, read_ref, read_specs, ChannelReader, ReadOptions,
     StreamTiming, CHUNK,

@@ -27,10 +27,47 @@
 //! the file's first bytes ([`crate::detect()`]), as for every input.
 
 use crate::delimited::{split_spec, ColumnRef};
-use crate::description::ChannelRef;
 use crate::isomme::{check_pattern, is_test_path, TestPath};
 use std::fmt;
 use std::path::{Path, PathBuf};
+
+/// One channel, as a spec names it ([`parse_spec`]), its path resolved:
+/// what a tool's `--a0x SPEC` and a test description's channel entry
+/// become, and what [`super::open_ref`] opens.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ChannelRef {
+    /// A channel file: ASCII, UDS-1992 (told apart by its first bytes) or
+    /// an ISO-MME channel file (`Channel/TEST.001`).
+    File(PathBuf),
+    /// A channel of an ISO-MME test (folder, `.mme`, `.chn` or `.zip`) by
+    /// its code or a pattern with `?` (`TEST/TEST.mme:11HEADCG00H3ACX?`).
+    IsoMme {
+        /// The test.
+        test: PathBuf,
+        /// The code or pattern (16 characters).
+        code: String,
+    },
+    /// A column of a delimited file with a header row (`log.csv:AX`,
+    /// `log.csv:#3`), read as [`super::ReadOptions::delimited`] says.
+    Column {
+        /// The file.
+        file: PathBuf,
+        /// The column.
+        column: ColumnRef,
+    },
+}
+
+impl ChannelRef {
+    /// The spec string the toolchain's tools take for this channel:
+    /// `FILE`, `TEST:CODE`, `FILE:NAME` or `FILE:#K`.
+    pub fn spec(&self) -> String {
+        match self {
+            ChannelRef::File(p) => p.display().to_string(),
+            ChannelRef::IsoMme { test, code } => format!("{}:{code}", test.display()),
+            ChannelRef::Column { file, column } => column_spec(file, column),
+        }
+    }
+}
 
 /// A spec that names no channel.
 #[derive(Debug)]

@@ -27,12 +27,11 @@ use super::ascii::AsciiParse;
 use super::column::CsvParse;
 use super::iso::{looks_like_listing, IsoOpen, IsoParse};
 use super::seven::{seven_name, value_column, SevenParse};
-use super::spec::{column_spec, parse_spec, SpecError, SpecErrorKind};
+use super::spec::{column_spec, parse_spec, ChannelRef, SpecError, SpecErrorKind};
 use super::timebase::Summary;
 use super::uds::{uds_channel, UdsParse};
 use super::{Channel, ChannelError, Source, Timing};
 use crate::delimited::{ColumnReader, ColumnRef, DelimitedOptions};
-use crate::description::{ChannelRef, Channels};
 use crate::detect::{detect, read_head_data, FileKind};
 use crate::error::FormatError;
 use crate::isomme::{Fill, IsoChannel, IsoError, IsoTest, MemberSource, TimeBase as IsoTime};
@@ -80,23 +79,6 @@ pub struct ReadOptions {
     /// The number of samples the caller will use (its `--samples`), so that
     /// a time column's step is measured over them.
     pub samples: Option<usize>,
-}
-
-impl ReadOptions {
-    /// The options a test description gives its channels, and the unit of
-    /// those that carry none (ASCII files and CSV columns: the
-    /// description's `channels.unit`), for [`Channel::values_in`].
-    pub fn from_description(c: &Channels) -> (ReadOptions, Option<super::Unit>) {
-        let opts = ReadOptions {
-            fill: c.fill,
-            delimited: DelimitedOptions {
-                unit: None,
-                ..c.delimited.clone()
-            },
-            samples: c.samples.map(|n| usize::try_from(n).unwrap_or(usize::MAX)),
-        };
-        (opts, c.unit.map(super::Unit::from_iso))
-    }
 }
 
 /// A channel's time base as known before its values are read.
@@ -984,7 +966,6 @@ fn numbers_only(line: &str) -> bool {
 mod tests {
     use super::*;
     use crate::channels::{time_base_of, Block, Lockstep, Member, Processing, Quantity, Unit};
-    use crate::description::read_description_path;
     use nap_core::constants::G;
 
     fn testdata(rel: &str) -> PathBuf {
@@ -1002,24 +983,6 @@ mod tests {
             .filter(|l| !l.contains(':') && !l.trim().is_empty())
             .map(|l| l.trim().parse().unwrap())
             .collect()
-    }
-
-    #[test]
-    fn a_description_reads_its_nine_channels() {
-        let d = read_description_path(&testdata("series/T01.toml")).unwrap();
-        let (opts, unit) = ReadOptions::from_description(&d.channels);
-        assert_eq!(unit, None);
-        assert_eq!(opts.fill, Fill::Refuse);
-        for (i, r) in d.channels.refs.iter().enumerate() {
-            let c = read_ref(r, &opts).unwrap();
-            let want = samples(&testdata(&format!("series/T01/Channel/T01.00{}", i + 1)));
-            assert_eq!(c.values, want, "channel {i}");
-            let Timing::Uniform(t) = c.timing else {
-                panic!("an implicit time base: {:?}", c.timing)
-            };
-            assert_eq!((t.first(), t.interval(), t.at(200)), (-0.02, 0.0001, 0.0));
-            assert!(matches!(c.source, Source::IsoMme { .. }));
-        }
     }
 
     #[test]

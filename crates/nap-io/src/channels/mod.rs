@@ -4,22 +4,25 @@
 //! A channel is named by a spec ([`parse_spec`], the one parser of the
 //! syntax; `docs/FORMATS.md`, "Channel specs", is its page): `FILE`, `-`,
 //! `TEST:CODE`, `FILE:NAME` or `FILE:#K`. What a `FILE` is comes from its
-//! first bytes ([`crate::detect()`]); each kind is read in its own module:
+//! first bytes ([`crate::detect()`]), and `open` hands it to the parser of
+//! that kind, one module each below it (the streaming reader that serves
+//! their values, [`ChannelReader`], knows none of them):
 //!
-//! * **ASCII** (`ascii`): numbers, one or more per line. No time, no unit:
-//!   the caller supplies both.
-//! * **UDS-1992** (`uds`, over [`crate::uds`]): values, the time base
+//! * **ASCII** (`open::ascii`): numbers, one or more per line. No time, no
+//!   unit: the caller supplies both.
+//! * **UDS-1992** (`open::uds`, over [`crate::uds`]): values, the time base
 //!   `(NFP + k) * DEL` and the unit YUNITS from the file.
-//! * **ISO-MME** (`iso`, over [`crate::isomme`]): a channel file
+//! * **ISO-MME** (`open::iso`, over [`crate::isomme`]): a channel file
 //!   (`Channel/TEST.001`) or a test's channel by its code; values, the
 //!   implicit time base (`Time of first sample`, `Sampling interval`) or an
 //!   explicit one, the unit `Unit`; NOVALUE samples filled per
 //!   [`Fill`](crate::isomme::Fill) or refused.
-//! * **a column of a 7-column file** (`seven`, `FILE:ax`): in/s^2 (ax ay
-//!   az) or rad/s^2 (wdotx wdoty wdotz), each sample at its row's `t`.
-//! * **a column of a delimited file with a header row** (`column`, over
-//!   [`crate::delimited`], `log.csv:a0x`): no unit (the caller's, as for
-//!   ASCII), timed by its time column if it has one.
+//! * **a column of a 7-column file** (`open::seven`, `FILE:ax`): in/s^2
+//!   (ax ay az) or rad/s^2 (wdotx wdoty wdotz), each sample at its row's
+//!   `t`.
+//! * **a column of a delimited file with a header row** (`open::column`,
+//!   over [`crate::delimited`], `log.csv:a0x`): no unit (the caller's, as
+//!   for ASCII), timed by its time column if it has one.
 //!
 //! Two forms of a channel: [`ChannelReader`], the streaming form (its time
 //! base and length known when it is opened, its values read in chunks, so
@@ -42,27 +45,21 @@
 //! mends it (`--dt`, `--samples`, `--ignore-yunits`, `--fill`) is the
 //! tool's to add.
 
-mod ascii;
-mod column;
-mod iso;
 mod lockstep;
-mod seven;
+mod open;
 mod spec;
 mod stream;
 mod timebase;
-mod uds;
 mod units;
 
-pub use ascii::read_ascii;
 pub use lockstep::{Block, CfcSpec, Lockstep, Member, Processing};
-pub use seven::{read_seven_column, seven_index};
-pub use spec::{column_spec, parse_spec, spec_files, ChannelRef, SpecError, SpecErrorKind};
-pub use stream::{
-    open_ref, open_refs, open_spec, open_specs, read_ref, read_specs, ChannelReader, ReadOptions,
-    StreamTiming, CHUNK,
+pub use open::{
+    open_ref, open_refs, open_spec, open_specs, read_ascii, read_ref, read_seven_column,
+    read_specs, seven_index, uds_channel,
 };
+pub use spec::{column_spec, parse_spec, spec_files, ChannelRef, SpecError, SpecErrorKind};
+pub use stream::{ChannelReader, ReadOptions, StreamTiming, CHUNK};
 pub use timebase::{time_base, time_base_of, ColumnCheck, IntervalFrom, Summary, TimeBase};
-pub use uds::uds_channel;
 pub use units::{Quantity, Unit};
 
 use crate::delimited::DelimitedError;
@@ -758,7 +755,7 @@ pub fn convert_into(
 }
 
 /// Reads a channel from `r` (called `name` in messages), of whichever kind
-/// [`detect`] finds: UDS-1992, an ISO-MME channel file (on an implicit time
+/// [`detect`](crate::detect::detect) finds: UDS-1992, an ISO-MME channel file (on an implicit time
 /// base: an explicit one needs its test), else ASCII. A file of another
 /// kind (a 7-column file, a CSV with a header row, a trace, ...) is refused
 /// with what it is. For bytes in hand; files and specs open with
@@ -766,7 +763,7 @@ pub fn convert_into(
 pub fn read_channel<R: BufRead + Send>(mut r: R, name: &str) -> Result<Channel, ChannelError> {
     let head = read_head_data(&mut r).map_err(|e| FormatError::io(name, e))?;
     let rest: Box<dyn BufRead + Send + '_> = Box::new(std::io::Cursor::new(head.clone()).chain(r));
-    stream::read_once(rest, &head, name, &ReadOptions::default())
+    open::read_once(rest, &head, name, &ReadOptions::default())
 }
 
 /// Reads the channel file at `path` (`-` is stdin).

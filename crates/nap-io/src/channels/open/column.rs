@@ -4,8 +4,8 @@
 //! is taken in the unit the caller gives for channels without one (as an
 //! ASCII channel is). Its time column, when it has one, times the samples.
 
-use super::stream::Parse;
-use super::ChannelError;
+use crate::channels::stream::Parse;
+use crate::channels::ChannelError;
 use crate::delimited::ColumnReader;
 use std::io::Read;
 

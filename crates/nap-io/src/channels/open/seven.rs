@@ -3,8 +3,8 @@
 //! and the column keeps the rows' times. ax, ay, az are in/s^2 and wdotx,
 //! wdoty, wdotz rad/s^2, by the format.
 
-use super::stream::Parse;
-use super::{Channel, ChannelError, Source, Timing};
+use crate::channels::stream::Parse;
+use crate::channels::{Channel, ChannelError, Source, Timing};
 use crate::delimited::ColumnRef;
 use crate::experimental::{ExperimentalReader, EXPERIMENTAL_NAMES};
 use std::io::BufRead;

@@ -6,8 +6,8 @@
 //! the caller supplies both. Strict as every reader here: a word, NaN, an
 //! infinity or `1e400` is an error naming `file:line`.
 
-use super::stream::Parse;
-use super::ChannelError;
+use crate::channels::stream::Parse;
+use crate::channels::ChannelError;
 use crate::error::{quote, FormatError, ParseError};
 use crate::numbers::{parse_f64, tokens, LineReader};
 use std::io::BufRead;

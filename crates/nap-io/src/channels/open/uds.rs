@@ -2,8 +2,8 @@
 //! `(NFP + k) * DEL` and unit YUNITS (the file itself is read by
 //! [`crate::uds`]).
 
-use super::stream::Parse;
-use super::{Channel, ChannelError, Source, Timing};
+use crate::channels::stream::Parse;
+use crate::channels::{Channel, ChannelError, Source, Timing};
 use crate::uds::{UdsFile, UdsStream};
 use nap_core::decimal::UniformTimes;
 use std::io::Read;

@@ -17,8 +17,8 @@
 //! [`MAX_HEADER_BYTES`], lines of at most [`MAX_LINE`] bytes, at most
 //! [`SLACK_LINES`] blank lines after the last sample.
 
-use super::stream::Parse;
-use super::ChannelError;
+use crate::channels::stream::Parse;
+use crate::channels::ChannelError;
 use crate::isomme::{
     is_novalue, parse_channel_head, split_line, ChannelHead, DeclaredTime, Fill, Header, IsoError,
     IsoParseError, SampleLines, MAX_HEADER_BYTES, SLACK_LINES,

@@ -80,7 +80,12 @@ impl Frame {
             }
         }
         let m = Mat3::from_fn(|i, j| r[i][j]);
-        let dev = (m * m.transpose() - Mat3::identity()).abs().max();
+        // The largest deviation, a NaN passed over: entries so large that
+        // a product overflows give an inf - inf off the diagonal, but then
+        // their row's diagonal is inf, which is what is reported.
+        let dev = (m * m.transpose() - Mat3::identity())
+            .iter()
+            .fold(0.0_f64, |d, x| d.max(x.abs()));
         if dev > ORTHONORMAL_TOL {
             return Err(FrameError::NotOrthonormal(dev));
         }
@@ -223,6 +228,13 @@ mod tests {
             "1 0 0 0 1 0 0 0 -1".parse::<Frame>(),
             Err(FrameError::Mirror(_))
         ));
+        // Entries so large that R R^T overflows (an inf - inf off the
+        // diagonal): the deviation is the infinite diagonal's, not the NaN's
+        // nor a later entry's (199).
+        assert_eq!(
+            "1e308 1e308 0 10 -10 0 0 0 1".parse::<Frame>(),
+            Err(FrameError::NotOrthonormal(f64::INFINITY))
+        );
         assert!(matches!(
             "1 0 0 0 1 0 0 0".parse::<Frame>(),
             Err(FrameError::Shape(_))

@@ -6,6 +6,7 @@ use super::{BricSet, CfcStandard, ChannelRef};
 use crate::channels::{ReadOptions, Unit};
 use crate::delimited::DelimitedOptions;
 use crate::isomme::{CodeMap, Fill, IsoUnit, RAW_NAMES};
+use nap_core::criteria::Frame;
 use nap_core::{Arms, Interp, Method, Model, Vec3};
 use std::path::PathBuf;
 
@@ -95,7 +96,7 @@ impl FrameSpec {
     pub fn identity() -> FrameSpec {
         FrameSpec {
             text: "x=x,y=y,z=z".to_string(),
-            matrix: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            matrix: Frame::identity().matrix(),
         }
     }
 }

@@ -1,71 +1,31 @@
 //! `package.frame`: the package's axes in the head, as napinj's `--frame`
 //! takes them (a signed axis permutation or the nine numbers of R) or as a
-//! TOML 3x3 array; checked to be a rotation.
+//! TOML 3x3 array. Reading the text and checking the rotation are
+//! [`nap_core::criteria::Frame`]'s, napinj's own; here are the TOML array
+//! and the description's words for nap-core's errors.
 
 use crate::description::FrameSpec;
 use crate::error::quote;
 use crate::numbers::fmt_f64;
-use nap_core::criteria::ORTHONORMAL_TOL;
+use nap_core::criteria::{Frame, FrameError, ORTHONORMAL_TOL};
 
 /// A frame: `x=-y,y=x,z=z` (each head axis as a signed package axis), nine
 /// numbers in a string, or a 3x3 array; checked to be a rotation.
 pub(super) fn parse_frame(v: &toml::Value) -> Result<FrameSpec, String> {
-    let number = |x: &toml::Value| match x {
-        toml::Value::Float(f) => Some(*f),
-        toml::Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    };
-    let (text, m) = match v {
-        toml::Value::String(s) if s.contains('=') => (s.clone(), permutation(s)?),
+    let (text, frame) = match v {
         toml::Value::String(s) => {
-            let tokens: Vec<&str> = s
-                .split(|c: char| c == ',' || c.is_whitespace())
-                .filter(|t| !t.is_empty())
-                .collect();
-            if tokens.len() != 9 {
-                return Err(format!(
-                    "expected `x=-y,y=x,z=z` or nine numbers, found {:?}",
-                    quote(s)
-                ));
-            }
-            let mut m = [[0.0; 3]; 3];
-            for (k, t) in tokens.iter().enumerate() {
-                m[k / 3][k % 3] = t
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|f| f.is_finite())
-                    .ok_or_else(|| format!("{:?} is not a finite number", quote(t)))?;
-            }
-            (canonical(&m), m)
+            let frame = s.parse::<Frame>().map_err(|e| message(&e, s))?;
+            let text = if s.contains('=') {
+                s.clone()
+            } else {
+                canonical(&frame.matrix())
+            };
+            (text, frame)
         }
         toml::Value::Array(rows) => {
-            const SHAPE: &str = "a 3x3 array [[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]]";
-            if rows.len() != 3 {
-                return Err(format!("expected {SHAPE}, found {} rows", rows.len()));
-            }
-            let mut m = [[0.0; 3]; 3];
-            for (i, row) in rows.iter().enumerate() {
-                let toml::Value::Array(row) = row else {
-                    return Err(format!(
-                        "expected {SHAPE}, row {} is a {}",
-                        i + 1,
-                        row.type_str()
-                    ));
-                };
-                if row.len() != 3 {
-                    return Err(format!(
-                        "expected {SHAPE}, row {} has {} values",
-                        i + 1,
-                        row.len()
-                    ));
-                }
-                for (j, x) in row.iter().enumerate() {
-                    m[i][j] = number(x)
-                        .filter(|f| f.is_finite())
-                        .ok_or_else(|| format!("row {} holds {}, not a finite number", i + 1, x))?;
-                }
-            }
-            (canonical(&m), m)
+            let m = array(rows)?;
+            let frame = Frame::from_matrix(m).map_err(|e| message(&e, ""))?;
+            (canonical(&m), frame)
         }
         other => {
             return Err(format!(
@@ -74,8 +34,77 @@ pub(super) fn parse_frame(v: &toml::Value) -> Result<FrameSpec, String> {
             ))
         }
     };
-    check_rotation(&m)?;
-    Ok(FrameSpec { text, matrix: m })
+    Ok(FrameSpec {
+        text,
+        matrix: frame.matrix(),
+    })
+}
+
+/// The nine finite numbers of a TOML 3x3 array, row by row.
+fn array(rows: &[toml::Value]) -> Result<[[f64; 3]; 3], String> {
+    const SHAPE: &str = "a 3x3 array [[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]]";
+    let number = |x: &toml::Value| match x {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    };
+    if rows.len() != 3 {
+        return Err(format!("expected {SHAPE}, found {} rows", rows.len()));
+    }
+    let mut m = [[0.0; 3]; 3];
+    for (i, row) in rows.iter().enumerate() {
+        let toml::Value::Array(row) = row else {
+            return Err(format!(
+                "expected {SHAPE}, row {} is a {}",
+                i + 1,
+                row.type_str()
+            ));
+        };
+        if row.len() != 3 {
+            return Err(format!(
+                "expected {SHAPE}, row {} has {} values",
+                i + 1,
+                row.len()
+            ));
+        }
+        for (j, x) in row.iter().enumerate() {
+            m[i][j] = number(x)
+                .filter(|f| f.is_finite())
+                .ok_or_else(|| format!("row {} holds {}, not a finite number", i + 1, x))?;
+        }
+    }
+    Ok(m)
+}
+
+/// nap-core's refusal of the frame `text` (the string as written; empty
+/// for an array, which only the matrix checks can refuse) in the
+/// description's words, as `package.frame` has always said it.
+fn message(e: &FrameError, text: &str) -> String {
+    match e {
+        FrameError::Shape(_) if text.contains('=') => format!(
+            "expected three assignments like `x=-y,y=x,z=z`, found {:?}",
+            quote(text)
+        ),
+        FrameError::Shape(_) => format!(
+            "expected `x=-y,y=x,z=z` or nine numbers, found {:?}",
+            quote(text)
+        ),
+        FrameError::BadAssignment(part) => format!(
+            "{:?} is not an assignment AXIS=[+|-]AXIS with AXIS one of x, y, z",
+            quote(part)
+        ),
+        FrameError::Repeated(..) => format!("an axis appears twice in {:?}", quote(text)),
+        FrameError::BadNumber(t) => format!("{:?} is not a finite number", quote(t)),
+        FrameError::NotOrthonormal(dev) => format!(
+            "the matrix is not orthonormal: R R^T differs from I by {dev:e} (more than \
+             {ORTHONORMAL_TOL:e})"
+        ),
+        FrameError::Mirror(det) => format!(
+            "the mapping has determinant {}: a mirror, not a rotation (both frames are \
+             right-handed)",
+            fmt_f64(*det)
+        ),
+    }
 }
 
 /// The nine numbers of a matrix frame, row by row, as napinj's `--frame`
@@ -86,81 +115,6 @@ fn canonical(m: &[[f64; 3]; 3]) -> String {
         .map(|x| fmt_f64(*x))
         .collect::<Vec<_>>()
         .join(",")
-}
-
-/// `x=-y,y=x,z=z`: head axis = signed package axis, each once.
-fn permutation(s: &str) -> Result<[[f64; 3]; 3], String> {
-    let axis = |c: &str| match c.trim() {
-        "x" | "X" => Some(0),
-        "y" | "Y" => Some(1),
-        "z" | "Z" => Some(2),
-        _ => None,
-    };
-    let mut m = [[0.0; 3]; 3];
-    let mut head_seen = [false; 3];
-    let mut pkg_seen = [false; 3];
-    let parts: Vec<&str> = s.split(',').collect();
-    if parts.len() != 3 {
-        return Err(format!(
-            "expected three assignments like `x=-y,y=x,z=z`, found {:?}",
-            quote(s)
-        ));
-    }
-    for part in parts {
-        let assignment_err = || {
-            format!(
-                "{:?} is not an assignment AXIS=[+|-]AXIS with AXIS one of x, y, z",
-                quote(part.trim())
-            )
-        };
-        let (h, p) = part.split_once('=').ok_or_else(assignment_err)?;
-        let p = p.trim();
-        let (sign, p) = match p.strip_prefix('-') {
-            Some(rest) => (-1.0, rest),
-            None => (1.0, p.strip_prefix('+').unwrap_or(p)),
-        };
-        let (h, p) = (
-            axis(h).ok_or_else(assignment_err)?,
-            axis(p).ok_or_else(assignment_err)?,
-        );
-        if head_seen[h] || pkg_seen[p] {
-            return Err(format!("an axis appears twice in {:?}", quote(s)));
-        }
-        head_seen[h] = true;
-        pkg_seen[p] = true;
-        m[h][p] = sign;
-    }
-    Ok(m)
-}
-
-/// Orthonormal within [`ORTHONORMAL_TOL`] and determinant +1: a
-/// mirror would flip the axial vectors (angular velocity, acceleration).
-fn check_rotation(m: &[[f64; 3]; 3]) -> Result<(), String> {
-    let mut dev: f64 = 0.0;
-    for i in 0..3 {
-        for j in 0..3 {
-            let dot: f64 = (0..3).map(|k| m[i][k] * m[j][k]).sum();
-            let want = if i == j { 1.0 } else { 0.0 };
-            dev = dev.max((dot - want).abs());
-        }
-    }
-    if dev.is_nan() || dev > ORTHONORMAL_TOL {
-        return Err(format!(
-            "the matrix is not orthonormal: R R^T differs from I by {dev:e} (more than \
-             {ORTHONORMAL_TOL:e})"
-        ));
-    }
-    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    if det < 0.0 {
-        return Err(format!(
-            "the mapping has determinant {}: a mirror, not a rotation (both frames are \
-             right-handed)",
-            fmt_f64(det)
-        ));
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -15,18 +15,16 @@ use super::types::{Outputs, Processing, TestDescription};
 use super::{
     BricSet, ChannelRef, DescriptionError, DescriptionErrorKind, FORMAT_VERSION, MAX_NAME_BYTES,
 };
+use crate::detect::{detect, read_head, FileKind};
 use crate::error::quote;
 use crate::isomme::is_channel_file_name;
 use crate::numbers::fmt_f64;
 use nap_core::constants::MM_PER_IN;
 use nap_core::Vec3;
-use std::io::Read;
+use std::fs::File;
+use std::io::BufReader;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
-
-/// The tag a UDS-1992 file opens with; such a channel carries its unit and
-/// time base, an ASCII channel neither.
-const UDS_TAG: &[u8] = b"UDS-1992";
 
 /// A `BadValue` reason.
 pub(super) fn bad(key: &str, expected: &str, found: &str) -> DescriptionErrorKind {
@@ -310,21 +308,23 @@ pub(super) fn numbers(v: &[f64]) -> String {
     format!("[{}]", parts.join(", "))
 }
 
-/// What a channel carries, looking at a file's name and first bytes.
+/// What a channel carries, looking at a file's name and, as every reader
+/// does, at the kind [`detect`] finds in its first bytes: a UDS-1992 file
+/// carries its unit and time base, an ASCII channel neither.
 pub(super) fn kind_of(r: &ChannelRef) -> Kind {
     match r {
         ChannelRef::IsoMme { .. } => Kind::SelfDescribed { iso: true },
         ChannelRef::Column { .. } => Kind::Column,
         ChannelRef::File(p) if is_channel_file_name(p) => Kind::SelfDescribed { iso: true },
         ChannelRef::File(p) => {
-            let mut head = [0u8; 8];
-            let n = std::fs::File::open(p)
-                .and_then(|mut f| f.read(&mut head))
-                .unwrap_or(0);
-            if head[..n].starts_with(UDS_TAG) {
-                Kind::SelfDescribed { iso: false }
-            } else {
-                Kind::Ascii
+            // A file that cannot be read is taken as ASCII here; its
+            // reader says why when the test runs.
+            let head = File::open(p)
+                .and_then(|f| read_head(&mut BufReader::new(f)))
+                .unwrap_or_default();
+            match detect(&head) {
+                FileKind::Uds => Kind::SelfDescribed { iso: false },
+                _ => Kind::Ascii,
             }
         }
     }

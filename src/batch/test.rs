@@ -248,7 +248,7 @@ fn read_uniform(d: &TestDescription) -> Result<Record> {
                             t.chn().value("Instrumentation standard").map(String::from);
                     }
                     let c = t.read_channel(code)?;
-                    if c.quantity() != nap_io::isomme::Quantity::LinearAcceleration {
+                    if c.quantity() != nap_io::isomme::Quantity::Linear {
                         bail!(
                             "{}: channel {label} ({}) is not a linear acceleration",
                             d.file,

@@ -32,8 +32,9 @@
 //! memory through one field or one column.
 
 use crate::error::quote;
-use crate::isomme::{IsoUnit, Quantity, MAX_SAMPLES, UNIFORM_SLACK};
+use crate::isomme::{MAX_SAMPLES, UNIFORM_SLACK};
 use crate::numbers::{fmt_f64, parse_f64, MAX_LINE};
+use crate::units::{Quantity, Unit};
 use std::io::{self, BufRead, BufReader, Read};
 use std::path::Path;
 use thiserror::Error;
@@ -78,9 +79,9 @@ pub struct DelimitedOptions {
     pub time: TimeColumn,
     /// Unit of the value column, converted to the toolchain's; `None`
     /// leaves the values as written.
-    pub unit: Option<IsoUnit>,
+    pub unit: Option<Unit>,
     /// Unit of the time column (default s).
-    pub time_unit: IsoUnit,
+    pub time_unit: Unit,
     /// Lines to skip before the header row (a logger's preamble).
     pub skip_lines: usize,
 }
@@ -91,7 +92,7 @@ impl Default for DelimitedOptions {
             delimiter: None,
             time: TimeColumn::Auto,
             unit: None,
-            time_unit: IsoUnit::S,
+            time_unit: Unit::S,
             skip_lines: 0,
         }
     }
@@ -115,7 +116,7 @@ pub struct Column {
     /// The values (converted if a unit was given).
     pub values: Vec<f64>,
     /// The unit the values were converted from.
-    pub unit: Option<IsoUnit>,
+    pub unit: Option<Unit>,
     /// Line of the first data row (row i is on line `first_line + i`).
     pub first_line: u64,
 }
@@ -409,10 +410,10 @@ fn text_of(bytes: &[u8]) -> String {
 }
 
 /// The unit in a header's `(..)` or `[..]`, if it names a time unit.
-fn header_time_unit(header: &str) -> Option<IsoUnit> {
+fn header_time_unit(header: &str) -> Option<Unit> {
     let open = header.find(['(', '['])?;
     let close = header[open..].find([')', ']'])? + open;
-    IsoUnit::parse(&header[open + 1..close]).filter(|u| u.quantity == Quantity::Time)
+    Unit::parse(&header[open + 1..close]).filter(|u| u.quantity == Quantity::Time)
 }
 
 fn is_time_header(h: &str) -> bool {
@@ -454,8 +455,8 @@ pub struct ColumnReader<R: Read> {
     col: usize,
     time_col: Option<usize>,
     delimiter: u8,
-    unit: Option<IsoUnit>,
-    time_unit: IsoUnit,
+    unit: Option<Unit>,
+    time_unit: Unit,
     line_no: u64,
     rows: u64,
     first_line: u64,
@@ -623,7 +624,7 @@ impl<R: Read> ColumnReader<R> {
     }
 
     /// The unit the values are converted from.
-    pub fn unit(&self) -> Option<IsoUnit> {
+    pub fn unit(&self) -> Option<Unit> {
         self.unit
     }
 
@@ -899,8 +900,8 @@ mod tests {
     #[test]
     fn semicolon_decimal_comma_tab_and_units() {
         let o = DelimitedOptions {
-            unit: Some(IsoUnit::G),
-            time_unit: IsoUnit::MS,
+            unit: Some(Unit::G),
+            time_unit: Unit::MS,
             ..Default::default()
         };
         let a = col(

@@ -40,6 +40,7 @@ pub(crate) mod rows;
 pub mod summary;
 pub mod trace;
 pub mod uds;
+pub mod units;
 
 pub use channels::{read_channel, read_channel_path, Channel, ChannelError, Quantity, Unit};
 pub use coef::{read_coefficients, write_coefficients};

@@ -180,7 +180,7 @@ fn implicit_channels_read_by_code_with_units_converted() {
     assert_eq!(t.channels()[2].text, "Head rate Z");
 
     let x = t.read_channel("11HEAD0000H3ACXA").unwrap();
-    assert_eq!(x.quantity(), Quantity::LinearAcceleration);
+    assert_eq!(x.quantity(), Quantity::Linear);
     assert_eq!(x.uniform().unwrap(), (-0.0005, 0.0001));
     assert_eq!(
         x.values_raw(Fill::Refuse).unwrap(),

@@ -416,7 +416,7 @@ fn channel_record(
     let stated = channel.source.stated_unit().map(|(_, u)| u.to_string());
     let drawn = stated
         .as_deref()
-        .and_then(Unit::parse)
+        .and_then(Unit::parse_yunits)
         .and_then(|u| match u.quantity {
             Quantity::Linear => Some((u, LINEAR, UNIT_G, G)),
             Quantity::Angular => Some((u, ANGULAR_ACC, UNIT_ANGULAR_ACC, 1.0)),
@@ -428,7 +428,7 @@ fn channel_record(
         (Some((u, quantity, text, div)), _) => {
             let mut out = Vec::with_capacity(n);
             for (index, &v) in channel.values.iter().enumerate() {
-                let x = u.convert(v) / div;
+                let x = u.to_toolchain(v) / div;
                 if !x.is_finite() {
                     return Err(FigureError::NonFinite { name, index });
                 }

@@ -50,8 +50,8 @@ mod open;
 mod spec;
 mod stream;
 mod timebase;
-mod units;
 
+pub use crate::units::{Quantity, Unit};
 pub use lockstep::{Block, CfcSpec, Lockstep, Member, Processing};
 pub use open::{
     open_ref, open_refs, open_spec, open_specs, read_ascii, read_ref, read_seven_column,
@@ -60,12 +60,11 @@ pub use open::{
 pub use spec::{column_spec, parse_spec, spec_files, ChannelRef, SpecError, SpecErrorKind};
 pub use stream::{ChannelReader, ReadOptions, StreamTiming, CHUNK};
 pub use timebase::{time_base, time_base_of, ColumnCheck, IntervalFrom, Summary, TimeBase};
-pub use units::{Quantity, Unit};
 
 use crate::delimited::DelimitedError;
 use crate::detect::{read_head_data, FileKind};
 use crate::error::FormatError;
-use crate::isomme::{IsoError, IsoUnit};
+use crate::isomme::IsoError;
 use crate::numbers::fmt_f64;
 use crate::output::display_name;
 use crate::uds::UdsError;
@@ -126,7 +125,7 @@ pub enum Source {
         /// `Channel code` as written.
         code: String,
         /// `Unit`, parsed.
-        unit: IsoUnit,
+        unit: Unit,
         /// `Unit` as written.
         unit_text: String,
     },
@@ -434,7 +433,7 @@ pub enum ChannelError {
         /// Why it cannot be used.
         why: &'static str,
     },
-    /// A stated unit not in the table of [`Unit::parse`].
+    /// A stated unit not in the table of [`Unit::parse_yunits`].
     #[error(
         "{name}: {field} {unit:?} is not a unit of acceleration this tool knows \
          (G'S, IN/SEC**2, FT/SEC**2, M/SEC**2, CM/SEC**2, MM/SEC**2, RADIANS/SEC**2, \
@@ -697,7 +696,7 @@ pub fn source_unit(
         }
         _ if ignore_units || source.is_unitless() => ascii_unit,
         Source::Uds { yunits, .. } => {
-            let unit = Unit::parse(yunits).ok_or_else(|| ChannelError::UnknownUnit {
+            let unit = Unit::parse_yunits(yunits).ok_or_else(|| ChannelError::UnknownUnit {
                 name: name.to_string(),
                 field: "YUNITS",
                 unit: yunits.clone(),
@@ -710,7 +709,7 @@ pub fn source_unit(
         Source::IsoMme {
             unit, unit_text, ..
         } => {
-            let unit = Unit::from_iso(*unit);
+            let unit = *unit;
             if unit.quantity != want {
                 return Err(wrong("Unit", unit_text, unit.quantity));
             }
@@ -734,7 +733,7 @@ pub fn convert_into(
 ) -> Result<(), ChannelError> {
     out.reserve(values.len());
     for (k, &value) in values.iter().enumerate() {
-        let v = unit.convert(value) * scale;
+        let v = unit.to_toolchain(value) * scale;
         if !v.is_finite() {
             let shown = if scale == 1.0 {
                 unit.name.to_string()

@@ -3,9 +3,10 @@
 //! text `writer`).
 
 use super::{BricSet, CfcStandard, ChannelRef};
-use crate::channels::{ReadOptions, Unit};
+use crate::channels::ReadOptions;
 use crate::delimited::DelimitedOptions;
-use crate::isomme::{CodeMap, Fill, IsoUnit, RAW_NAMES};
+use crate::isomme::{CodeMap, Fill, RAW_NAMES};
+use crate::units::Unit;
 use nap_core::criteria::Frame;
 use nap_core::{Arms, Interp, Method, Model, Vec3};
 use std::path::PathBuf;
@@ -18,7 +19,7 @@ pub struct Channels {
     pub refs: [ChannelRef; 9],
     /// Unit of the channels that carry none (ASCII files and CSV columns);
     /// `None` when every channel carries its own (ISO-MME, UDS).
-    pub unit: Option<IsoUnit>,
+    pub unit: Option<Unit>,
     /// Sample interval (s) of ASCII channels (nap9's `--dt`).
     pub dt: Option<f64>,
     /// Use the first N samples of every channel (nap9's `--samples`).
@@ -61,7 +62,7 @@ impl ReadOptions {
             },
             samples: c.samples.map(|n| usize::try_from(n).unwrap_or(usize::MAX)),
         };
-        (opts, c.unit.map(Unit::from_iso))
+        (opts, c.unit)
     }
 }
 

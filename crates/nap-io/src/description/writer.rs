@@ -74,7 +74,7 @@ impl TestDescription {
             line(format!("{name} = {value}"));
         }
         if let Some(u) = c.unit {
-            line(format!("unit = {}", toml_str(u.name)));
+            line(format!("unit = {}", toml_str(u.iso_name)));
         }
         if let Some(dt) = c.dt {
             line(format!("dt = {}", fmt_f64(dt)));
@@ -115,7 +115,7 @@ impl TestDescription {
                     line(format!("time = {}", toml_str(&format!("#{k}"))))
                 }
             }
-            line(format!("time_unit = {}", toml_str(d.time_unit.name)));
+            line(format!("time_unit = {}", toml_str(d.time_unit.iso_name)));
             line(format!("skip_lines = {}", d.skip_lines));
         }
         line(String::new());

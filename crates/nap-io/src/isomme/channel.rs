@@ -10,7 +10,7 @@
 //! `Number of samples` samples.
 //!
 //! Required labels: `Channel code`, `Unit` (in the table of
-//! [`IsoUnit::parse`]; for a code of dimension `AC`, `AA`, `AV` or `TI` it
+//! [`Unit::parse`]; for a code of dimension `AC`, `AA`, `AV` or `TI` it
 //! must measure that quantity) and `Number of samples`. The time base is one
 //! of the format's two:
 //!
@@ -31,9 +31,9 @@ use super::code::ChannelCode;
 use super::error::{IsoError, IsoParseError};
 use super::header::{split_line, Header};
 use super::text::{decode, lines, TextEncoding};
-use super::units::{IsoUnit, Quantity};
 use crate::error::quote;
 use crate::numbers::{fmt_f64, parse_f64};
+use crate::units::{Quantity, Unit};
 
 /// Most samples a channel may announce (`Number of samples`): 2^26, over a
 /// minute at 1 MHz, far beyond a head impact; more is refused before
@@ -82,7 +82,7 @@ pub struct ChannelFile {
     /// `Channel code`, as written (trimmed).
     pub code: String,
     /// `Unit`, converted from [`ChannelFile::unit_text`].
-    pub unit: IsoUnit,
+    pub unit: Unit,
     /// `Unit` as written.
     pub unit_text: String,
     /// `Channel frequency class`, when given as a number.
@@ -156,7 +156,7 @@ pub struct ChannelHead {
     /// `Channel code`, as written (trimmed).
     pub code: String,
     /// `Unit`, converted from [`ChannelHead::unit_text`].
-    pub unit: IsoUnit,
+    pub unit: Unit,
     /// `Unit` as written.
     pub unit_text: String,
     /// Line of the `Unit` label.
@@ -186,7 +186,7 @@ pub fn parse_channel_head(
     let unit_e = required(&header, "Unit", name, header_end)?;
     let unit_text = unit_e.value.clone();
     let unit_line = unit_e.line;
-    let unit = IsoUnit::parse(&unit_text).ok_or_else(|| {
+    let unit = Unit::parse(&unit_text).ok_or_else(|| {
         IsoError::parse(
             name,
             unit_line,

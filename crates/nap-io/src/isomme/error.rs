@@ -155,7 +155,7 @@ pub enum IsoParseError {
         /// The value (cut).
         found: String,
     },
-    /// A `Unit` that is not in the table of [`crate::isomme::IsoUnit::parse`].
+    /// A `Unit` that is not in the table of [`crate::units::Unit::parse`].
     #[error(
         "`Unit`: {found:?} is not a unit this toolchain knows (g, m/s**2, mm/s**2, ft/s**2, \
          in/s**2, rad/s**2, deg/s**2, rad/s, deg/s, s, ms, and their spellings)"

@@ -30,9 +30,11 @@ mod header;
 mod map;
 mod read;
 mod text;
-mod units;
 mod write;
 
+/// The unit vocabulary ([`crate::units`]), under the names ISO-MME code
+/// has used.
+pub use crate::units::{Quantity, Unit as IsoUnit};
 pub use channel::{
     parse_channel_file, parse_channel_head, ChannelFile, ChannelHead, DeclaredTime, Fill,
     IsoChannel, SampleLines, TimeBase, MAX_SAMPLES, UNIFORM_SLACK,
@@ -47,7 +49,6 @@ pub use read::{
     SLACK_LINES,
 };
 pub use text::{decode, TextEncoding};
-pub use units::{IsoUnit, Quantity};
 pub use write::{
     check_target, mme_for_output, write_channel, write_chn, write_test, write_test_folder,
     write_test_zip, OutChannel, OutTest, EDITION,

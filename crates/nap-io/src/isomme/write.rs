@@ -25,9 +25,9 @@
 use super::code::ChannelCode;
 use super::error::{IsoError, TestError};
 use super::header::{write_line, Header};
-use super::units::IsoUnit;
 use crate::numbers::{fmt_f64, write_f64};
 use crate::output::temporaries::register;
+use crate::units::Unit;
 use std::fs;
 use std::io::{self, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
@@ -42,9 +42,9 @@ pub struct OutChannel {
     pub code: ChannelCode,
     /// `Name of the channel` (free text; also in the `.chn` listing).
     pub name: String,
-    /// The unit [`OutChannel::values`] are in (written as [`IsoUnit::name`];
-    /// convert from the toolchain's with [`IsoUnit::from_toolchain`]).
-    pub unit: IsoUnit,
+    /// The unit [`OutChannel::values`] are in (written as [`Unit::name`];
+    /// convert from the toolchain's with [`Unit::from_toolchain`]).
+    pub unit: Unit,
     /// Time of sample 0, s.
     pub first: f64,
     /// Sampling interval, s.
@@ -104,7 +104,7 @@ pub fn write_channel(w: &mut impl Write, ch: &OutChannel) -> io::Result<()> {
         .cfc
         .map_or_else(|| "NOVALUE".to_string(), |c| c.to_string());
     write_line(w, "Channel frequency class", &cfc)?;
-    write_line(w, "Unit", ch.unit.name)?;
+    write_line(w, "Unit", ch.unit.iso_name)?;
     write_line(w, "Time of first sample", &fmt_f64(ch.first))?;
     write_line(w, "Sampling interval", &fmt_f64(ch.interval))?;
     write_line(w, "Number of samples", &ch.values.len().to_string())?;

@@ -10,7 +10,8 @@ use crate::delimited::{ColumnRef, DelimitedOptions, TimeColumn};
 use crate::description::raw::RawChannels;
 use crate::description::{Channels, DescriptionError, DescriptionErrorKind};
 use crate::error::quote;
-use crate::isomme::{check_pattern, is_test_path, CodeMap, Fill, IsoUnit, Quantity, RAW_NAMES};
+use crate::isomme::{check_pattern, is_test_path, CodeMap, Fill, RAW_NAMES};
+use crate::units::{Quantity, Unit};
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
@@ -166,7 +167,7 @@ impl Cx<'_> {
         &self,
         c: &RawChannels,
         kinds: &[(Kind, Span)],
-    ) -> Result<Option<IsoUnit>, DescriptionError> {
+    ) -> Result<Option<Unit>, DescriptionError> {
         let needs_unit = kinds
             .iter()
             .find(|(k, _)| matches!(k, Kind::Ascii | Kind::Column));
@@ -218,7 +219,7 @@ impl Cx<'_> {
         &self,
         c: &RawChannels,
         any_column: bool,
-        unit: Option<IsoUnit>,
+        unit: Option<Unit>,
     ) -> Result<DelimitedOptions, DescriptionError> {
         let mut delimited = DelimitedOptions {
             unit,
@@ -283,7 +284,7 @@ impl Cx<'_> {
             if !any_column {
                 return Err(self.unused("channels.time_unit", u.span(), NO_CSV));
             }
-            delimited.time_unit = match IsoUnit::parse(u.get_ref()) {
+            delimited.time_unit = match Unit::parse(u.get_ref()) {
                 Some(unit) if unit.quantity == Quantity::Time => unit,
                 _ => {
                     return Err(self.err(
@@ -534,9 +535,9 @@ impl Cx<'_> {
         })
     }
     /// A unit of linear acceleration, in ISO-MME's spellings.
-    fn linear_unit(&self, key: &str, u: &Spanned<String>) -> Result<IsoUnit, DescriptionError> {
-        match IsoUnit::parse(u.get_ref()) {
-            Some(unit) if unit.quantity == Quantity::LinearAcceleration => Ok(unit),
+    fn linear_unit(&self, key: &str, u: &Spanned<String>) -> Result<Unit, DescriptionError> {
+        match Unit::parse(u.get_ref()) {
+            Some(unit) if unit.quantity == Quantity::Linear => Ok(unit),
             parsed => {
                 let found = match parsed {
                     Some(p) => format!("{} ({})", u.get_ref(), p.quantity.describe()),

@@ -42,7 +42,7 @@ pub struct OutChannel {
     pub code: ChannelCode,
     /// `Name of the channel` (free text; also in the `.chn` listing).
     pub name: String,
-    /// The unit [`OutChannel::values`] are in (written as [`Unit::name`];
+    /// The unit [`OutChannel::values`] are in (written as [`Unit::iso_name`];
     /// convert from the toolchain's with [`Unit::from_toolchain`]).
     pub unit: Unit,
     /// Time of sample 0, s.

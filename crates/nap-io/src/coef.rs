@@ -1,4 +1,4 @@
-//! The coefficient file (DESIGN.md "Coefficient file"): creatmat's output,
+//! The coefficient file (docs/FORMATS.md, "Coefficient file"): creatmat's output,
 //! napfld's input.
 //!
 //! ```text

@@ -2,7 +2,7 @@
 //!
 //! A parse error always knows the input's display name and the 1-based line
 //! it concerns, and displays as `name:line: what was expected, what was
-//! found`, so that a tool can print it as it is (STYLE.md "Errors"). Problems
+//! found`, so that a tool can print it as it is. Problems
 //! of the whole file (no header, too few rows, a missing block) are reported
 //! at the line where the input ended, which is where an editor should look.
 //!

@@ -1,4 +1,4 @@
-//! The error-term file of Appendix E (DESIGN.md "Error-term file").
+//! The error-term file of Appendix E (docs/FORMATS.md, "Error-term file").
 //!
 //! ```text
 //! * ERTERM003.DAT                      <- comments: `*` or `#`, blank lines

@@ -1,4 +1,5 @@
-//! The 7-column experimental input (DESIGN.md "Experimental input"):
+//! The 7-column experimental input (docs/FORMATS.md, "7-column experimental
+//! file"):
 //! expfile's output, naplab's and napfld's `--input`.
 //!
 //! ```text

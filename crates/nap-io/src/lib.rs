@@ -1,4 +1,4 @@
-//! The file formats of the nap toolchain (DESIGN.md "File formats"): the
+//! The file formats of the nap toolchain (docs/FORMATS.md): the
 //! error-term file of Appendix E, the coefficient file written by creatmat,
 //! trace files (csv and the report's NAPLABG layout), the 7-column
 //! experimental input, NHTSA UDS-1992 files, channel files, ISO-MME tests

@@ -1,11 +1,12 @@
 //! Test descriptions: one TOML file that says everything one test needs,
-//! the unit of work of the batch tool `naprun` (issue 13 section 4).
+//! the unit of work of the batch tool `naprun`.
 //!
 //! A description names the nine raw channels, the package (moment arms,
 //! error-term or coefficient file, the frame of its axes in the head), the
 //! processing (zero-offset window, CFC, `omega0`, method, interpolation), the
-//! point for `napfld --at`, and where the outputs go. `docs/FORMATS-DESCRIPTION.md`
-//! is the schema with a complete annotated example; in short:
+//! point for `napfld --at`, and where the outputs go. docs/FORMATS.md, "TOML
+//! test description", is the schema with a complete annotated example; in
+//! short:
 //!
 //! ```toml
 //! name = "T01"

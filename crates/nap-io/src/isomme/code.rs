@@ -14,9 +14,9 @@
 //! | 15    | filter class      | `0` unfiltered, `A` CFC 1000, `B` CFC 600, `C` CFC 180, `D` CFC 60, `L` CFC 20, `P` prefiltered |
 //!
 //! The vocabulary is ISO/TS 13499's, as pyisomme's `channel_codes.xml`
-//! carries it (see `/work/shared/formats/ISO-MME.md`). Codes are stored in
-//! upper case; a pattern may hold `?` for "any character" (pyisomme's
-//! patterns do too).
+//! carries it (docs/FORMATS.md, "Channel codes nap uses"). Codes are
+//! stored in upper case; a pattern may hold `?` for "any character"
+//! (pyisomme's patterns do too).
 
 use std::fmt;
 use thiserror::Error;

@@ -4,7 +4,7 @@
 //! `archive.zip!TEST/Channel/TEST.003` for a member of a zip. Errors about a
 //! line of a file ([`IsoError::Parse`]) also name the 1-based line and read
 //! `name:line: what was expected, what was found`, like the other readers of
-//! this crate (STYLE.md "Errors"); problems of a whole file are reported at
+//! this crate ([`crate::error`]); problems of a whole file are reported at
 //! the line where the header ended or where the file ended, which is where an
 //! editor should look.
 

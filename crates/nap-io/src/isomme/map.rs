@@ -18,7 +18,8 @@
 //!   may be `0` (unfiltered) or `P` (prefiltered); the outputs' letter is
 //!   the CFC applied ([`FilterClass::from_cfc`]), `0` when none.
 //!
-//! Outputs are named as the trace file's columns (DESIGN.md): `rx ry rz`
+//! Outputs are named as the trace file's columns (docs/FORMATS.md, "Trace
+//! file"): `rx ry rz`
 //! the corrected linear acceleration, `wdotx wdoty wdotz` the angular
 //! acceleration, `wx wy wz` the angular velocity. The linear acceleration
 //! at a point other than the origin (napfld `--at`) is not at the C.G.:

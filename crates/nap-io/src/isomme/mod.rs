@@ -4,10 +4,9 @@
 //! A test is a folder holding `<test>.mme` (the test's description) and
 //! `Channel/` with the listing `<test>.chn` and one text file per channel,
 //! `<test>.001`, `<test>.002`, ... Each file is `Label :value` lines; a
-//! channel file then has one sample per line. The facts of the layout are
-//! in `/work/shared/formats/ISO-MME.md` (gathered from pyisomme's fixtures
-//! and ISO/TS 13499's code tables); this reader is written from them, and
-//! `docs/FORMATS-ISOMME.md` says what nap accepts and writes.
+//! channel file then has one sample per line. The layout is ISO/TS
+//! 13499's, as pyisomme's fixtures and code tables show it; docs/FORMATS.md,
+//! "ISO-MME", says what nap accepts and writes.
 //!
 //! * Reading: [`IsoTest::open`] takes a test folder, its `.mme`, its
 //!   `.chn`, a `.zip` of it or a channel file; [`IsoTest::read_channel`]

@@ -1,15 +1,15 @@
 //! Opening an ISO-MME test (folder, `.mme`, `.chn`, `.zip`, or one channel
 //! file) and reading its channels by code.
 //!
-//! Layout (ISO/TS 13499; `/work/shared/formats/ISO-MME.md`): a test folder
+//! Layout (ISO/TS 13499; docs/FORMATS.md, "ISO-MME in"): a test folder
 //! holds `<test>.mme` and `Channel/` with the listing `<test>.chn` and one
 //! file per channel, `<test>.001`, `<test>.002`, ... File and folder names
 //! are matched ignoring case. A zip holds one such test, at its root or in a
 //! folder of its own (as NHTSA's archives do): the one `.mme` member
 //! anywhere in it names the test.
 //!
-//! What is read is capped (the hardening of issue 11): a `.mme` or `.chn` at
-//! [`MAX_HEADER_BYTES`]; a channel file at [`MAX_HEADER_BYTES`] plus
+//! What is read is capped, so that no file exhausts memory: a `.mme` or
+//! `.chn` at [`MAX_HEADER_BYTES`]; a channel file at [`MAX_HEADER_BYTES`] plus
 //! ([`Number of samples`] + [`SLACK_LINES`]) lines of [`SAMPLE_LINE_BYTES`]
 //! (twice that for UTF-16), `Number of samples` itself at
 //! [`MAX_SAMPLES`](super::channel::MAX_SAMPLES). A zip member is read

@@ -1,9 +1,9 @@
 //! NHTSA UDS-1992 signal files, the "UDS files" that the report's UDS2ASCII
 //! (Appendix I) reads through the unlisted routine UDSIO (Section 5.2).
 //!
-//! The layout is `../shared/formats/UDS-1992.md`, read from NHTSA's own
-//! documentation (DeadParrot/NHTSA-Tools `doc/UDS_File.txt`,
-//! `doc/UDS_Vars.txt`); this reader is written from those facts alone.
+//! The layout is read from NHTSA's own documentation (DeadParrot/NHTSA-Tools
+//! `doc/UDS_File.txt`, `doc/UDS_Vars.txt`); this reader is written from
+//! those facts alone, and docs/FORMATS.md, "UDS-1992", says what it accepts.
 //!
 //! A file is a run of 512-byte records with no record markers, each opening
 //! with a 12-byte blank-padded tag: the `UDS-1992` header, an optional

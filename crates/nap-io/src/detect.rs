@@ -27,7 +27,7 @@
 //!
 //! A new format is one more row here (and its kind), in the place where its
 //! mark cannot be mistaken for an earlier one's, and one arm in the reader
-//! that dispatches on it (`channels::read_channel` for a channel format,
+//! that dispatches on it (`channels::open` for a channel format,
 //! `input::samples` for a model's input).
 
 use crate::numbers::{is_comment_or_blank, parse_f64, tokens};

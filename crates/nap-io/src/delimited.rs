@@ -2,7 +2,8 @@
 //! with a header row, as data-acquisition systems export them.
 //!
 //! * **Reference**: `FILE:NAME` (the column whose header is NAME) or
-//!   `FILE:#K` (the K-th column, 1-based); [`parse_spec`].
+//!   `FILE:#K` (the K-th column, 1-based), split by [`split_spec`] (which
+//!   the channel-spec parser, `crate::channels::parse_spec`, uses).
 //! * **Delimiter**: given, or detected from the header row
 //!   ([`detect_delimiter`]): of tab, semicolon and comma, the one that
 //!   occurs most often outside double quotes; a tie goes to tab, then
@@ -31,10 +32,11 @@
 //! memory through one field or one column.
 
 use crate::error::quote;
-use crate::isomme::{IsoUnit, Quantity, MAX_SAMPLES, UNIFORM_SLACK};
+use crate::isomme::{MAX_SAMPLES, UNIFORM_SLACK};
 use crate::numbers::{fmt_f64, parse_f64, MAX_LINE};
+use crate::units::{Quantity, Unit};
 use std::io::{self, BufRead, BufReader, Read};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
 /// Which column of the file.
@@ -77,9 +79,9 @@ pub struct DelimitedOptions {
     pub time: TimeColumn,
     /// Unit of the value column, converted to the toolchain's; `None`
     /// leaves the values as written.
-    pub unit: Option<IsoUnit>,
+    pub unit: Option<Unit>,
     /// Unit of the time column (default s).
-    pub time_unit: IsoUnit,
+    pub time_unit: Unit,
     /// Lines to skip before the header row (a logger's preamble).
     pub skip_lines: usize,
 }
@@ -90,7 +92,7 @@ impl Default for DelimitedOptions {
             delimiter: None,
             time: TimeColumn::Auto,
             unit: None,
-            time_unit: IsoUnit::S,
+            time_unit: Unit::S,
             skip_lines: 0,
         }
     }
@@ -114,7 +116,7 @@ pub struct Column {
     /// The values (converted if a unit was given).
     pub values: Vec<f64>,
     /// The unit the values were converted from.
-    pub unit: Option<IsoUnit>,
+    pub unit: Option<Unit>,
     /// Line of the first data row (row i is on line `first_line + i`).
     pub first_line: u64,
 }
@@ -285,14 +287,6 @@ pub enum DelimitedError {
         /// What the csv reader said.
         message: String,
     },
-    /// A reference `FILE:NAME` that names nothing.
-    #[error("{spec}: {reason}")]
-    Spec {
-        /// The reference.
-        spec: String,
-        /// Why.
-        reason: &'static str,
-    },
 }
 
 /// The delimiter of a header row (see the module notes).
@@ -326,6 +320,21 @@ pub fn detect_delimiter(header: &str) -> u8 {
     best.0
 }
 
+/// The fields of one line of CSV, quotes and all, as the `csv` crate splits
+/// them (`None` if it finds none or the line is not well-formed CSV): for
+/// the CSV files read a line at a time, napinj's summary and the
+/// calibration manifest, whose lines come through [`crate::numbers::LineReader`]
+/// with its comments and line numbers.
+pub(crate) fn line_fields(line: &str) -> Option<csv::StringRecord> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(line.as_bytes())
+        .records()
+        .next()?
+        .ok()
+}
+
 /// Splits `spec` as `FILE:NAME` or `FILE:#K` at one of its colons, trying
 /// them from the last to the first and taking the first whose left part
 /// `exists` (so a path may hold colons, `C:\data\log.csv:ax`, and so may a
@@ -344,25 +353,6 @@ pub fn split_spec(spec: &str, exists: impl Fn(&str) -> bool) -> Option<(&str, Co
         end = i;
     }
     None
-}
-
-/// Parses a tool's `FILE:NAME` / `FILE:#K` argument against the file
-/// system: the whole string is tried as a file first (and refused: a column
-/// must be named), then [`split_spec`] with "is a file".
-pub fn parse_spec(spec: &str) -> Result<(PathBuf, ColumnRef), DelimitedError> {
-    if Path::new(spec).is_file() {
-        return Err(DelimitedError::Spec {
-            spec: spec.to_string(),
-            reason: "names a file: add :NAME (a column's header) or :#K (its number, 1-based)",
-        });
-    }
-    match split_spec(spec, |p| Path::new(p).is_file()) {
-        Some((p, c)) => Ok((PathBuf::from(p), c)),
-        None => Err(DelimitedError::Spec {
-            spec: spec.to_string(),
-            reason: "no such file, and no FILE:NAME or FILE:#K with an existing file",
-        }),
-    }
 }
 
 /// A reader that refuses a line longer than [`MAX_LINE`] (the csv reader
@@ -420,10 +410,10 @@ fn text_of(bytes: &[u8]) -> String {
 }
 
 /// The unit in a header's `(..)` or `[..]`, if it names a time unit.
-fn header_time_unit(header: &str) -> Option<IsoUnit> {
+fn header_time_unit(header: &str) -> Option<Unit> {
     let open = header.find(['(', '['])?;
     let close = header[open..].find([')', ']'])? + open;
-    IsoUnit::parse(&header[open + 1..close]).filter(|u| u.quantity == Quantity::Time)
+    Unit::parse(&header[open + 1..close]).filter(|u| u.quantity == Quantity::Time)
 }
 
 fn is_time_header(h: &str) -> bool {
@@ -465,8 +455,8 @@ pub struct ColumnReader<R: Read> {
     col: usize,
     time_col: Option<usize>,
     delimiter: u8,
-    unit: Option<IsoUnit>,
-    time_unit: IsoUnit,
+    unit: Option<Unit>,
+    time_unit: Unit,
     line_no: u64,
     rows: u64,
     first_line: u64,
@@ -634,7 +624,7 @@ impl<R: Read> ColumnReader<R> {
     }
 
     /// The unit the values are converted from.
-    pub fn unit(&self) -> Option<IsoUnit> {
+    pub fn unit(&self) -> Option<Unit> {
         self.unit
     }
 
@@ -910,8 +900,8 @@ mod tests {
     #[test]
     fn semicolon_decimal_comma_tab_and_units() {
         let o = DelimitedOptions {
-            unit: Some(IsoUnit::G),
-            time_unit: IsoUnit::MS,
+            unit: Some(Unit::G),
+            time_unit: Unit::MS,
             ..Default::default()
         };
         let a = col(

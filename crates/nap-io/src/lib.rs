@@ -1,4 +1,4 @@
-//! The file formats of the nap toolchain (DESIGN.md "File formats"): the
+//! The file formats of the nap toolchain (docs/FORMATS.md): the
 //! error-term file of Appendix E, the coefficient file written by creatmat,
 //! trace files (csv and the report's NAPLABG layout), the 7-column
 //! experimental input, NHTSA UDS-1992 files, channel files, ISO-MME tests
@@ -41,6 +41,7 @@ pub(crate) mod rows;
 pub mod summary;
 pub mod trace;
 pub mod uds;
+pub mod units;
 
 pub use channels::{read_channel, read_channel_path, Channel, ChannelError, Quantity, Unit};
 pub use coef::{read_coefficients, write_coefficients};

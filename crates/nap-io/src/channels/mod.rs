@@ -4,30 +4,33 @@
 //! A channel is named by a spec ([`parse_spec`], the one parser of the
 //! syntax; `docs/FORMATS.md`, "Channel specs", is its page): `FILE`, `-`,
 //! `TEST:CODE`, `FILE:NAME` or `FILE:#K`. What a `FILE` is comes from its
-//! first bytes ([`crate::detect()`]); each kind is read in its own module:
+//! first bytes ([`crate::detect()`]), and `open` hands it to the parser of
+//! that kind, one module each below it (the streaming reader that serves
+//! their values, [`ChannelReader`], knows none of them):
 //!
-//! * **ASCII** (`ascii`): numbers, one or more per line. No time, no unit:
-//!   the caller supplies both.
-//! * **UDS-1992** (`uds`, over [`crate::uds`]): values, the time base
+//! * **ASCII** (`open::ascii`): numbers, one or more per line. No time, no
+//!   unit: the caller supplies both.
+//! * **UDS-1992** (`open::uds`, over [`crate::uds`]): values, the time base
 //!   `(NFP + k) * DEL` and the unit YUNITS from the file.
-//! * **ISO-MME** (`iso`, over [`crate::isomme`]): a channel file
+//! * **ISO-MME** (`open::iso`, over [`crate::isomme`]): a channel file
 //!   (`Channel/TEST.001`) or a test's channel by its code; values, the
 //!   implicit time base (`Time of first sample`, `Sampling interval`) or an
 //!   explicit one, the unit `Unit`; NOVALUE samples filled per
 //!   [`Fill`](crate::isomme::Fill) or refused.
-//! * **a column of a 7-column file** (`seven`, `FILE:ax`): in/s^2 (ax ay
-//!   az) or rad/s^2 (wdotx wdoty wdotz), each sample at its row's `t`.
-//! * **a column of a delimited file with a header row** (`column`, over
-//!   [`crate::delimited`], `log.csv:a0x`): no unit (the caller's, as for
-//!   ASCII), timed by its time column if it has one.
+//! * **a column of a 7-column file** (`open::seven`, `FILE:ax`): in/s^2
+//!   (ax ay az) or rad/s^2 (wdotx wdoty wdotz), each sample at its row's
+//!   `t`.
+//! * **a column of a delimited file with a header row** (`open::column`,
+//!   over [`crate::delimited`], `log.csv:a0x`): no unit (the caller's, as
+//!   for ASCII), timed by its time column if it has one.
 //!
 //! Two forms of a channel: [`ChannelReader`], the streaming form (its time
 //! base and length known when it is opened, its values read in chunks, so
 //! memory stays flat in the record's length), and [`Channel`], the values
-//! in memory (for small uses; [`ChannelReader::into_channel`]). A
-//! description's [`ChannelRef`](crate::description::ChannelRef) opens with
-//! [`open_ref`] / [`read_ref`]; a tool's spec strings with [`open_specs`] /
-//! [`read_specs`].
+//! in memory (for small uses; [`ChannelReader::into_channel`]). A parsed
+//! spec, a [`ChannelRef`] (what a test description's channels are), opens
+//! with [`open_ref`] / [`read_ref`]; a tool's spec strings with
+//! [`open_specs`] / [`read_specs`].
 //!
 //! [`Unit`] converts units to the toolchain's in/s^2 and rad/s^2, and
 //! [`time_base`] / [`time_base_of`] line several channels up on one
@@ -42,33 +45,26 @@
 //! mends it (`--dt`, `--samples`, `--ignore-yunits`, `--fill`) is the
 //! tool's to add.
 
-mod ascii;
-mod column;
-mod iso;
 mod lockstep;
-mod seven;
+mod open;
 mod spec;
 mod stream;
 mod timebase;
-mod uds;
-mod units;
 
-pub use ascii::read_ascii;
+pub use crate::units::{Quantity, Unit};
 pub use lockstep::{Block, CfcSpec, Lockstep, Member, Processing};
-pub use seven::{read_seven_column, seven_index};
-pub use spec::{column_spec, is_test_path, parse_spec, spec_files, SpecError, SpecErrorKind};
-pub use stream::{
-    open_ref, open_refs, open_spec, open_specs, read_ref, read_specs, ChannelReader, ReadOptions,
-    StreamTiming, CHUNK,
+pub use open::{
+    open_ref, open_refs, open_spec, open_specs, read_ascii, read_ref, read_seven_column,
+    read_specs, seven_index, uds_channel,
 };
+pub use spec::{column_spec, parse_spec, spec_files, ChannelRef, SpecError, SpecErrorKind};
+pub use stream::{ChannelReader, ReadOptions, StreamTiming, CHUNK};
 pub use timebase::{time_base, time_base_of, ColumnCheck, IntervalFrom, Summary, TimeBase};
-pub use uds::uds_channel;
-pub use units::{Quantity, Unit};
 
 use crate::delimited::DelimitedError;
 use crate::detect::{read_head_data, FileKind};
 use crate::error::FormatError;
-use crate::isomme::{IsoError, IsoUnit};
+use crate::isomme::IsoError;
 use crate::numbers::fmt_f64;
 use crate::output::display_name;
 use crate::uds::UdsError;
@@ -129,7 +125,7 @@ pub enum Source {
         /// `Channel code` as written.
         code: String,
         /// `Unit`, parsed.
-        unit: IsoUnit,
+        unit: Unit,
         /// `Unit` as written.
         unit_text: String,
     },
@@ -437,7 +433,7 @@ pub enum ChannelError {
         /// Why it cannot be used.
         why: &'static str,
     },
-    /// A stated unit not in the table of [`Unit::parse`].
+    /// A stated unit not in the table of [`Unit::parse_yunits`].
     #[error(
         "{name}: {field} {unit:?} is not a unit of acceleration this tool knows \
          (G'S, IN/SEC**2, FT/SEC**2, M/SEC**2, CM/SEC**2, MM/SEC**2, RADIANS/SEC**2, \
@@ -700,7 +696,7 @@ pub fn source_unit(
         }
         _ if ignore_units || source.is_unitless() => ascii_unit,
         Source::Uds { yunits, .. } => {
-            let unit = Unit::parse(yunits).ok_or_else(|| ChannelError::UnknownUnit {
+            let unit = Unit::parse_yunits(yunits).ok_or_else(|| ChannelError::UnknownUnit {
                 name: name.to_string(),
                 field: "YUNITS",
                 unit: yunits.clone(),
@@ -713,7 +709,7 @@ pub fn source_unit(
         Source::IsoMme {
             unit, unit_text, ..
         } => {
-            let unit = Unit::from_iso(*unit);
+            let unit = *unit;
             if unit.quantity != want {
                 return Err(wrong("Unit", unit_text, unit.quantity));
             }
@@ -737,7 +733,7 @@ pub fn convert_into(
 ) -> Result<(), ChannelError> {
     out.reserve(values.len());
     for (k, &value) in values.iter().enumerate() {
-        let v = unit.convert(value) * scale;
+        let v = unit.to_toolchain(value) * scale;
         if !v.is_finite() {
             let shown = if scale == 1.0 {
                 unit.name.to_string()
@@ -758,7 +754,7 @@ pub fn convert_into(
 }
 
 /// Reads a channel from `r` (called `name` in messages), of whichever kind
-/// [`detect`] finds: UDS-1992, an ISO-MME channel file (on an implicit time
+/// [`detect`](crate::detect::detect) finds: UDS-1992, an ISO-MME channel file (on an implicit time
 /// base: an explicit one needs its test), else ASCII. A file of another
 /// kind (a 7-column file, a CSV with a header row, a trace, ...) is refused
 /// with what it is. For bytes in hand; files and specs open with
@@ -766,7 +762,7 @@ pub fn convert_into(
 pub fn read_channel<R: BufRead + Send>(mut r: R, name: &str) -> Result<Channel, ChannelError> {
     let head = read_head_data(&mut r).map_err(|e| FormatError::io(name, e))?;
     let rest: Box<dyn BufRead + Send + '_> = Box::new(std::io::Cursor::new(head.clone()).chain(r));
-    stream::read_once(rest, &head, name, &ReadOptions::default())
+    open::read_once(rest, &head, name, &ReadOptions::default())
 }
 
 /// Reads the channel file at `path` (`-` is stdin).

@@ -27,10 +27,47 @@
 //! the file's first bytes ([`crate::detect()`]), as for every input.
 
 use crate::delimited::{split_spec, ColumnRef};
-use crate::description::ChannelRef;
-use crate::isomme::check_pattern;
+use crate::isomme::{check_pattern, is_test_path, TestPath};
 use std::fmt;
 use std::path::{Path, PathBuf};
+
+/// One channel, as a spec names it ([`parse_spec`]), its path resolved:
+/// what a tool's `--a0x SPEC` and a test description's channel entry
+/// become, and what [`super::open_ref`] opens.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ChannelRef {
+    /// A channel file: ASCII, UDS-1992 (told apart by its first bytes) or
+    /// an ISO-MME channel file (`Channel/TEST.001`).
+    File(PathBuf),
+    /// A channel of an ISO-MME test (folder, `.mme`, `.chn` or `.zip`) by
+    /// its code or a pattern with `?` (`TEST/TEST.mme:11HEADCG00H3ACX?`).
+    IsoMme {
+        /// The test.
+        test: PathBuf,
+        /// The code or pattern (16 characters).
+        code: String,
+    },
+    /// A column of a delimited file with a header row (`log.csv:AX`,
+    /// `log.csv:#3`), read as [`super::ReadOptions::delimited`] says.
+    Column {
+        /// The file.
+        file: PathBuf,
+        /// The column.
+        column: ColumnRef,
+    },
+}
+
+impl ChannelRef {
+    /// The spec string the toolchain's tools take for this channel:
+    /// `FILE`, `TEST:CODE`, `FILE:NAME` or `FILE:#K`.
+    pub fn spec(&self) -> String {
+        match self {
+            ChannelRef::File(p) => p.display().to_string(),
+            ChannelRef::IsoMme { test, code } => format!("{}:{code}", test.display()),
+            ChannelRef::Column { file, column } => column_spec(file, column),
+        }
+    }
+}
 
 /// A spec that names no channel.
 #[derive(Debug)]
@@ -101,17 +138,6 @@ impl fmt::Display for SpecError {
 }
 
 impl std::error::Error for SpecError {}
-
-/// Whether `p` names an ISO-MME test: a folder, or a `.mme`, `.chn` or
-/// `.zip` file.
-pub fn is_test_path(p: &Path) -> bool {
-    p.is_dir()
-        || p.extension().is_some_and(|e| {
-            ["mme", "chn", "zip"]
-                .iter()
-                .any(|x| e.eq_ignore_ascii_case(x))
-        })
-}
 
 /// Whether folder `dir` holds a `.mme` file (so is an ISO-MME test).
 fn holds_mme(dir: &Path) -> bool {
@@ -206,26 +232,18 @@ pub fn spec_files(spec: &str) -> Vec<PathBuf> {
     }
 }
 
-/// Whether `p`'s extension is `ext`, in any case.
-fn has_extension(p: &Path, ext: &str) -> bool {
-    p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
-}
-
 /// The files of the ISO-MME test `test` (see [`spec_files`]).
 fn test_files(test: &Path) -> Vec<PathBuf> {
     let parent = |p: &Path| match p.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let folder = if test.is_dir() {
-        test.to_path_buf()
-    } else if has_extension(test, "mme") {
-        parent(test)
-    } else if has_extension(test, "chn") {
-        parent(&parent(test))
-    } else {
+    let folder = match TestPath::of(test) {
+        Some(TestPath::Folder) => test.to_path_buf(),
+        Some(TestPath::Mme) => parent(test),
+        Some(TestPath::Chn) => parent(&parent(test)),
         // A zip: one file.
-        return vec![test.to_path_buf()];
+        Some(TestPath::Zip) | None => return vec![test.to_path_buf()],
     };
     let mut files = vec![test.to_path_buf()];
     let Ok(entries) = std::fs::read_dir(&folder) else {

@@ -4,7 +4,7 @@
 //! `archive.zip!TEST/Channel/TEST.003` for a member of a zip. Errors about a
 //! line of a file ([`IsoError::Parse`]) also name the 1-based line and read
 //! `name:line: what was expected, what was found`, like the other readers of
-//! this crate (STYLE.md "Errors"); problems of a whole file are reported at
+//! this crate ([`crate::error`]); problems of a whole file are reported at
 //! the line where the header ended or where the file ended, which is where an
 //! editor should look.
 
@@ -155,7 +155,7 @@ pub enum IsoParseError {
         /// The value (cut).
         found: String,
     },
-    /// A `Unit` that is not in the table of [`crate::isomme::IsoUnit::parse`].
+    /// A `Unit` that is not in the table of [`crate::units::Unit::parse`].
     #[error(
         "`Unit`: {found:?} is not a unit this toolchain knows (g, m/s**2, mm/s**2, ft/s**2, \
          in/s**2, rad/s**2, deg/s**2, rad/s, deg/s, s, ms, and their spellings)"

@@ -4,10 +4,9 @@
 //! A test is a folder holding `<test>.mme` (the test's description) and
 //! `Channel/` with the listing `<test>.chn` and one text file per channel,
 //! `<test>.001`, `<test>.002`, ... Each file is `Label :value` lines; a
-//! channel file then has one sample per line. The facts of the layout are
-//! in `/work/shared/formats/ISO-MME.md` (gathered from pyisomme's fixtures
-//! and ISO/TS 13499's code tables); this reader is written from them, and
-//! `docs/FORMATS-ISOMME.md` says what nap accepts and writes.
+//! channel file then has one sample per line. The layout is ISO/TS
+//! 13499's, as pyisomme's fixtures and code tables show it; docs/FORMATS.md,
+//! "ISO-MME", says what nap accepts and writes.
 //!
 //! * Reading: [`IsoTest::open`] takes a test folder, its `.mme`, its
 //!   `.chn`, a `.zip` of it or a channel file; [`IsoTest::read_channel`]
@@ -30,9 +29,11 @@ mod header;
 mod map;
 mod read;
 mod text;
-mod units;
 mod write;
 
+/// The unit vocabulary ([`crate::units`]), under the names ISO-MME code
+/// has used.
+pub use crate::units::{Quantity, Unit as IsoUnit};
 pub use channel::{
     parse_channel_file, parse_channel_head, ChannelFile, ChannelHead, DeclaredTime, Fill,
     IsoChannel, SampleLines, TimeBase, MAX_SAMPLES, UNIFORM_SLACK,
@@ -42,11 +43,11 @@ pub use error::{IsoError, IsoParseError, TestError};
 pub use header::{is_novalue, same_key, split_line, Entry, Header, LABEL_WIDTH};
 pub use map::{CodeMap, MapError, OUTPUT_NAMES, RAW_NAMES};
 pub use read::{
-    is_channel_file_name, read_channel_bytes, read_channel_file, read_spec, IsoRef, IsoTest,
-    Listed, MemberSource, MAX_HEADER_BYTES, PROBE_BYTES, SAMPLE_LINE_BYTES, SLACK_LINES,
+    is_channel_file_name, is_test_path, read_channel_bytes, read_channel_file, read_spec, IsoRef,
+    IsoTest, Listed, MemberSource, TestPath, MAX_HEADER_BYTES, PROBE_BYTES, SAMPLE_LINE_BYTES,
+    SLACK_LINES,
 };
 pub use text::{decode, TextEncoding};
-pub use units::{IsoUnit, Quantity};
 pub use write::{
     check_target, mme_for_output, write_channel, write_chn, write_test, write_test_folder,
     write_test_zip, OutChannel, OutTest, EDITION,

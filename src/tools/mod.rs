@@ -4,10 +4,15 @@
 //! only calls its `main`.
 
 pub mod conv;
+pub mod creatmat;
 pub mod expfile;
 pub mod nap9;
 pub mod napcal;
+pub mod napcfc;
 pub mod napfld;
+pub mod napinj;
 pub mod naplab;
 pub mod napplot;
+pub mod naprun;
 pub mod naptol;
+pub mod uds2ascii;

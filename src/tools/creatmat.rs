@@ -1,11 +1,10 @@
 //! creatmat: error-term matrix -> system matrices (the report's CREATMAT,
 //! Appendix G).
 
-use crate::cli::{
-    error_terms, main_with, one_sample_warning, parse_hinted, wrong_tool, FlagHint, ModelArg,
-};
+use crate::cli::{error_terms, main_with, parse_hinted, wrong_tool, FlagHint, ModelArg};
 use anyhow::{Context, Result};
 use clap::Parser;
+use nap_core::decimal::Short;
 use nap_core::{Coefficients, SystemMatrices};
 use nap_io::output::{create_output, RunFiles};
 use std::process::ExitCode;
@@ -90,6 +89,21 @@ fn run(args: Args) -> Result<()> {
     let mut out = create_output(args.output.as_deref())?;
     nap_io::coef::write_coefficients(&mut out, &header, &sys, &field)?;
     Ok(out.commit()?)
+}
+
+/// A warning about an error-term file whose header makes a default run of
+/// one sample: DTIME longer than FTIME - STIME (creatmat, naplab).
+fn one_sample_warning(terms: &nap_core::ErrorTerms, name: &str) -> Option<String> {
+    let grid = nap_core::TimeGrid::new(terms.stime, terms.ftime, terms.dtime).ok()?;
+    (grid.steps == 0 && terms.ftime > terms.stime).then(|| {
+        format!(
+            "{name}: DTIME {} s is longer than the run from STIME {} s to FTIME {} s: its \
+             default run holds one sample",
+            Short(terms.dtime),
+            Short(terms.stime),
+            Short(terms.ftime)
+        )
+    })
 }
 
 /// Runs the tool on the process's command line; its exit code.

@@ -5,12 +5,12 @@
 //! glue.
 
 use crate::cli::{
-    channel_error, main_with, parse_arms, parse_step, spec_inputs, stdin_conflict, ArmsUnit,
-    ChannelFlags, LinearUnits, ProcessFlags,
+    channel_error, main_with, parse_arms, parse_step, spec_inputs, stdin_conflict, ChannelFlags,
+    LinearUnits, ProcessFlags,
 };
 use anyhow::{bail, Result};
 use clap::error::{ContextKind, ContextValue, ErrorKind};
-use clap::{CommandFactory, Parser};
+use clap::{CommandFactory, Parser, ValueEnum};
 use nap_core::nine::{Nine, CHANNEL_NAMES};
 use nap_core::Arms;
 use nap_io::channels::{open_specs, time_base_of, Block, Lockstep, Member, Quantity, CHUNK};
@@ -328,6 +328,25 @@ fn sensor_hint(e: &clap::Error) -> Option<String> {
          sensors only; the nine are --a0x --a0y --a0z --a1y --a1z --a2x --a2z --a3x --a3y\n\n\
          For more information, try '--help'.\n"
     ))
+}
+
+/// Unit of nap9's `--arms`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ArmsUnit {
+    /// Inches (the report's unit).
+    In,
+    /// Millimetres.
+    Mm,
+}
+
+impl ArmsUnit {
+    /// `arms` given in this unit, in inches.
+    pub fn to_inches(self, arms: Arms) -> Arms {
+        match self {
+            ArmsUnit::In => arms,
+            ArmsUnit::Mm => Arms(arms.0.map(|r| r / nap_core::constants::MM_PER_IN)),
+        }
+    }
 }
 
 /// Runs the tool on the process's command line; its exit code.

@@ -3,9 +3,8 @@
 //! tests but ships no program to solve for the coefficients; this is it.
 
 use crate::cli::{
-    check_plan, error_terms, fit_records, main_with, non_negative, parse_duration, parse_hinted,
-    parse_positive, parse_step, parse_tilt, trace, wrong_tool, FlagHint, FormatArg, ModelArg,
-    SampleLimit,
+    error_terms, main_with, parse_finite, parse_hinted, parse_step, trace, wrong_tool, FlagHint,
+    FormatArg, ModelArg, SampleLimit,
 };
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -14,8 +13,13 @@ use nap_core::decimal::Short;
 use nap_core::{Coefficients, SystemMatrices};
 use nap_io::calib::CampaignError;
 use nap_io::calib::MANIFEST;
-use nap_io::calib::{read_listed, summary, write_campaign, CalibrationReport, CampaignPlan};
-use nap_io::output::create_output;
+use nap_io::calib::{
+    campaign_files, list_records, read_listed, summary, write_campaign, CalibrationReport,
+    CampaignPlan, Listed,
+};
+use nap_io::numbers::fmt_f64;
+use nap_io::output::{create_output, RunFiles};
+use nap_io::trace::TraceFormat;
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
@@ -357,6 +361,82 @@ fn plan(args: PlanArgs) -> Result<()> {
         dir.display()
     );
     Ok(())
+}
+
+/// Parses a duration (s): a finite number > 0.
+fn parse_duration(s: &str) -> Result<f64, String> {
+    match parse_finite(s)? {
+        f if f > 0.0 => Ok(f),
+        _ => Err(format!("the duration must be > 0 s, found {s}")),
+    }
+}
+
+/// Parses a finite number > 0 (an amplitude, a frequency, a speed).
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match parse_finite(s)? {
+        f if f > 0.0 => Ok(f),
+        _ => Err(format!("expected a number > 0, found {s}")),
+    }
+}
+
+/// Parses a finite number >= 0 (a noise level).
+fn non_negative(s: &str) -> Result<f64, String> {
+    match parse_finite(s)? {
+        v if v >= 0.0 => Ok(v),
+        _ => Err(format!("expected a number >= 0, found {s}")),
+    }
+}
+
+/// A tilt strictly between 0 and 90 degrees: at either end the axis lies on
+/// a coordinate axis and the cross term is not excited.
+fn parse_tilt(s: &str) -> Result<f64, String> {
+    match parse_finite(s)? {
+        v if v > 0.0 && v < 90.0 => Ok(v),
+        _ => Err(format!(
+            "expected an angle between 0 and 90 degrees, found {s}"
+        )),
+    }
+}
+
+/// napcal fit's records, listed (a manifest is read for the ones it names),
+/// and checked against its outputs (`-o`, None being stdout, and the
+/// files of `--report` and `--covariance`) before any record is read.
+fn fit_records(
+    records: &[String],
+    manifest: Option<&str>,
+    (output, report): (Option<&str>, &[&str]),
+) -> Result<Vec<Listed>> {
+    let listed = list_records(records, manifest)?;
+    let inputs = manifest
+        .into_iter()
+        .chain(listed.iter().map(|l| l.path.as_str()));
+    RunFiles::new()
+        .inputs(inputs)
+        .output(output)
+        .outputs(report.iter())
+        .check()?;
+    Ok(listed)
+}
+
+/// Checks napcal plan's run before the error file `errfile` is read: no
+/// record or manifest it would write into `dir` is the error file, and all
+/// the records together stay within `limit`.
+fn check_plan(
+    errfile: &str,
+    dir: &Path,
+    campaign: &Campaign,
+    format: TraceFormat,
+    limit: &SampleLimit,
+) -> Result<()> {
+    let files = campaign_files(dir, campaign, format);
+    RunFiles::new().input(errfile).outputs(&files).check()?;
+    let records = files.len().saturating_sub(1) as u64;
+    let what = format!(
+        "the campaign ({records} records of {} s every {} s)",
+        fmt_f64(campaign.duration),
+        fmt_f64(campaign.dt)
+    );
+    limit.check(records.saturating_mul(campaign.grid()?.len()), &what)
 }
 
 /// Runs the tool on the process's command line; its exit code.

@@ -4,14 +4,14 @@
 use crate::bands::{write_band_run, BandRun};
 use crate::batch::output_channels;
 use crate::cli::{
-    coefficients, gap_warner, main_with, one_stdin, open_named, parse_hinted, record_error,
-    reference_error, require_input, wrong_tool, AtFlags, CapError, FlagHint, FormatArg, InterpArg,
-    MethodArg, PulseArgs, RunFlags,
+    coefficients, gap_warner, main_with, one_stdin, open_named, parse_hinted, parse_three,
+    record_error, reference_error, require_input, wrong_tool, CapError, FlagHint, FormatArg,
+    InterpArg, MethodArg, PulseArgs, RunFlags,
 };
 use anyhow::{Context, Result};
-use clap::Parser;
+use clap::{Parser, ValueEnum};
 use nap_core::{
-    field_run, Arms, FieldMatrices, SampleStream, SystemMatrices, TimeGrid, TraceSample, Vec6,
+    field_run, Arms, FieldMatrices, SampleStream, SystemMatrices, TimeGrid, TraceSample, Vec3, Vec6,
 };
 use nap_io::description::OutputCfc;
 use nap_io::input::{measured_samples_ahead, InputText};
@@ -386,7 +386,87 @@ fn run(args: Args) -> Result<()> {
     )
 }
 
+/// Parses `--at X,Y,Z` (a point: three lengths).
+fn parse_point(s: &str) -> Result<Vec3, String> {
+    parse_three(s, "X,Y,Z")
+}
+
+/// The unit of `--at`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+enum AtUnit {
+    /// Inches.
+    #[default]
+    In,
+    /// Millimetres (divided by 25.4).
+    Mm,
+}
+
+/// napfld's `--at X,Y,Z [--at-unit in|mm]`: the corrected linear
+/// acceleration at a point of the head instead of the package origin.
+#[derive(Debug, Clone, clap::Args)]
+struct AtFlags {
+    /// Write the corrected linear acceleration (rx ry rz) at the point X,Y,Z
+    /// of the head, package axes, instead of at the package origin:
+    /// a_P = a_0 + wdot x r + w x (w x r), with the corrected wdot and the
+    /// estimated w. In inches (or --at-unit mm).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true,
+          conflicts_with = "reference")]
+    pub at: Option<Vec3>,
+    /// Unit of --at.
+    #[arg(long, value_enum, default_value_t = AtUnit::In, requires = "at")]
+    pub at_unit: AtUnit,
+}
+
+impl AtFlags {
+    /// The point in inches, if one is given.
+    pub fn point(&self) -> Option<Vec3> {
+        self.at.map(|p| match self.at_unit {
+            AtUnit::In => p,
+            AtUnit::Mm => p / nap_core::constants::MM_PER_IN,
+        })
+    }
+
+    /// The output transform: the sample at the point, or as it is.
+    pub fn apply(&self, s: nap_core::TraceSample) -> nap_core::TraceSample {
+        match self.point() {
+            Some(r) => nap_core::criteria::at_point(&s, &r),
+            None => s,
+        }
+    }
+}
+
 /// Runs the tool on the process's command line; its exit code.
 pub fn main() -> ExitCode {
     main_with("napfld", || run(parse_hinted(&RUN_HELP, &HINTS)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_point_is_in_inches() {
+        let at = AtFlags {
+            at: Some(Vec3::new(25.4, -50.8, 0.0)),
+            at_unit: AtUnit::Mm,
+        };
+        assert_eq!(at.point(), Some(Vec3::new(1.0, -2.0, 0.0)));
+        let none = AtFlags {
+            at: None,
+            at_unit: AtUnit::In,
+        };
+        let s = nap_core::TraceSample {
+            time: 0.0,
+            w: Vec3::new(0.0, 0.0, 10.0),
+            truth: nap_core::Vec6::zeros(),
+            measured: nap_core::Vec6::zeros(),
+        };
+        assert_eq!(none.apply(s), s);
+        // Spin about z at 10 rad/s, 1 in out along x: -100 in/s^2 along x.
+        let at = AtFlags {
+            at: Some(Vec3::new(1.0, 0.0, 0.0)),
+            at_unit: AtUnit::In,
+        };
+        assert_eq!(at.apply(s).truth[3], -100.0);
+    }
 }

@@ -2,9 +2,9 @@
 //! record. Reading is `nap_io::kinematics`, the criteria
 //! `nap_core::criteria`, the row `nap_io::summary`; this is glue.
 
-use crate::cli::{main_with, parse_frame, BricSetArg};
+use crate::cli::main_with;
 use anyhow::{bail, Result};
-use clap::Parser;
+use clap::{Parser, ValueEnum};
 use nap_core::criteria::{Frame, SummaryOptions};
 use nap_io::kinematics::read_kinematics_path;
 use nap_io::output::{create_output, display_name, RunFiles};
@@ -98,6 +98,36 @@ fn run(args: Args) -> Result<()> {
         out.write_and_commit(|w| write_csv(w, &rows))?;
     }
     Ok(())
+}
+
+/// The BrIC critical angular velocities (`nap_core::criteria::BricSet`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+enum BricSetArg {
+    /// The average of the CSDM and MPS sets: 66.25, 56.45, 42.87 rad/s.
+    #[default]
+    Average,
+    /// From the cumulative strain damage measure: 66.20, 59.10, 44.25 rad/s.
+    Csdm,
+    /// From the maximum principal strain: 66.30, 53.80, 41.50 rad/s.
+    Mps,
+}
+
+impl From<BricSetArg> for nap_core::criteria::BricSet {
+    fn from(b: BricSetArg) -> Self {
+        use nap_core::criteria::BricSet;
+        match b {
+            BricSetArg::Average => BricSet::Average,
+            BricSetArg::Csdm => BricSet::Csdm,
+            BricSetArg::Mps => BricSet::Mps,
+        }
+    }
+}
+
+/// Parses `--frame`: a signed axis permutation (`x=-y,y=x,z=z`) or the nine
+/// numbers of a rotation, head = R package (`nap_core::criteria::Frame`).
+fn parse_frame(s: &str) -> Result<nap_core::criteria::Frame, String> {
+    s.parse()
+        .map_err(|e: nap_core::criteria::FrameError| e.to_string())
 }
 
 /// Runs the tool on the process's command line; its exit code.

@@ -9,9 +9,9 @@
 //! ```
 
 use anyhow::{bail, Context, Result};
-use nap::series::{iso_test, series, simulate};
 use nap_io::isomme::write_test;
 use nap_io::read_error_terms_path;
+use nap_series::{iso_test, series, simulate};
 use std::path::Path;
 
 fn main() -> Result<()> {

@@ -6,7 +6,7 @@
 //! cargo run --release --example simulate_series -- testdata/series [testdata/nap9/package.dat]
 //! ```
 //!
-//! The series is `nap::series`; the test `tests/series.rs` checks that this
+//! The series is `nap_series`; the test `tests/series.rs` checks that this
 //! writes the shipped files byte for byte.
 
 use anyhow::{bail, Context, Result};
@@ -21,7 +21,7 @@ fn main() -> Result<()> {
         _ => bail!("usage: simulate_series OUT_DIR [PACKAGE.dat]"),
     };
     let terms = read_error_terms_path(package).with_context(|| format!("reading {package}"))?;
-    nap::series::write_series(Path::new(out), &terms)?;
+    nap_series::write_series(Path::new(out), &terms)?;
     eprintln!("simulate_series: wrote {out}");
     Ok(())
 }

@@ -1,11 +1,11 @@
-//! The nap command-line tools' shared glue (see `cli`): the binaries in
-//! `src/bin/` are thin wrappers over `nap-core` (the math) and `nap-io` (the
-//! file formats); docs/ARCHITECTURE.md maps both.
+//! The nap command-line tools: each is a module of `tools` (the binaries in
+//! `src/bin/` only call its `main`), over `nap-core` (the math), `nap-io`
+//! (the file formats) and `nap-plot` (the pictures); what they share is
+//! `cli`, naprun's engine `batch`; docs/ARCHITECTURE.md maps them all.
 #![deny(missing_docs)]
 
 pub mod bands;
 pub mod batch;
 pub mod cli;
 pub mod memory;
-pub mod series;
 pub mod tools;

@@ -1,6 +1,6 @@
 //! The shipped example series (`testdata/series`, issue 13 section 5):
 //!
-//! * its provenance: regenerating it with `nap::series` (what
+//! * its provenance: regenerating it with `nap_series` (what
 //!   `examples/simulate_series.rs` runs) writes the shipped files byte for
 //!   byte;
 //! * its descriptions read and name the shipped tests;
@@ -16,7 +16,6 @@
 //! No CFC is applied here: the recovered motion is compared with the
 //! unfiltered truth (the descriptions' `cfc` is naprun's to apply).
 
-use nap::series::{self, NOISE_G, RESOLUTION_G};
 use nap_core::constants::G;
 use nap_core::nine::Nine;
 use nap_core::{
@@ -27,6 +26,7 @@ use nap_io::description::{read_description_path, Calibration, ChannelRef, TestDe
 use nap_io::experimental::ExperimentalReader;
 use nap_io::isomme::IsoTest;
 use nap_io::read_error_terms_path;
+use nap_series::{self as series, NOISE_G, RESOLUTION_G};
 use std::collections::BTreeMap;
 use std::convert::Infallible;
 use std::fs;

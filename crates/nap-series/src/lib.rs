@@ -1,7 +1,13 @@
-//! The simulated example test series of `testdata/series` (issue 13
-//! section 5): a few head impacts in ISO-MME, each with its test
-//! description and its true motion, written by
+//! The simulated example test series of `testdata/series` (its README.md):
+//! a few head impacts in ISO-MME, each with its test description and its
+//! true motion, written by
 //! `cargo run --release --example simulate_series -- testdata/series`.
+//!
+//! A crate of its own, unpublished and a dev-dependency of `nap` only: no
+//! tool needs it, yet the example that writes the series, the test that
+//! checks it (tests/series.rs) and the batch benchmark's example all build
+//! on it, and a crate is the one thing examples and tests can share without
+//! it being public API of the tools' library.
 //!
 //! Each test is a known rigid-body motion put through the exact sensor
 //! model of the shipped package (`testdata/nap9/package.dat`; see
@@ -39,6 +45,9 @@
 //! the sensors' biases, and the change of its direction as the head turns
 //! (up to 1 g times the angle turned, a few tenths of a g here) is not in
 //! the truth either.
+
+#![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 use anyhow::{Context, Result};
 use nap_core::calib::Normal;

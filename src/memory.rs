@@ -20,6 +20,13 @@
 //! message and keeps glibc from reserving an arena of 64 MB of address
 //! space for every thread that allocates (a memory limit counts reserved
 //! space as used).
+//!
+//! The allocator is each binary's choice, not the library's: every
+//! `src/bin/<tool>.rs` names it with [`exit_on_oom!`](crate::exit_on_oom)
+//! (a program has one global allocator, and a library that set it would
+//! impose it on every program linking it). The library's own tests and the
+//! integration tests use the system allocator; the out-of-memory tests run
+//! the binaries under `ulimit -v`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::OnceLock;
@@ -28,8 +35,15 @@ use std::sync::OnceLock;
 /// when it fails (see the module's notes).
 pub struct ExitOnOom;
 
-#[global_allocator]
-static ALLOCATOR: ExitOnOom = ExitOnOom;
+/// Makes [`ExitOnOom`] the program's global allocator: the first item of
+/// every tool's `src/bin/<tool>.rs`, `nap::exit_on_oom!();`.
+#[macro_export]
+macro_rules! exit_on_oom {
+    () => {
+        #[global_allocator]
+        static ALLOCATOR: $crate::memory::ExitOnOom = $crate::memory::ExitOnOom;
+    };
+}
 
 // SAFETY: every call is passed to `System` unchanged; only a null result
 // is acted upon, by ending the process.

@@ -7,6 +7,8 @@
 //! The tool is `nap::tools::nap9` (docs/ARCHITECTURE.md: the binaries are
 //! entry points; the tools are library modules, testable and linted with it).
 
+nap::exit_on_oom!();
+
 fn main() -> std::process::ExitCode {
     nap::tools::nap9::main()
 }

@@ -1,4 +1,5 @@
-//! The files of a batch, checked before any test runs, so that no test
+//! The files of a batch: what each test reads ([`inputs`], which
+//! `--resume` also dates), checked before any test runs, so that no test
 //! writes over what a test reads or what another output holds:
 //!
 //! * a test's own output may not be one of its inputs (the description,
@@ -18,7 +19,7 @@
 //! and inode (a hard link). A folder *holds* every path below it: an
 //! ISO-MME output folder is replaced whole ([`nap_io::isomme::write_test`]).
 
-use nap_io::description::TestDescription;
+use nap_io::description::{Calibration, ChannelRef, TestDescription};
 use nap_io::output::{dev_ino, final_target};
 use std::collections::HashMap;
 use std::fs;
@@ -151,6 +152,34 @@ fn files_below(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The files a test reads: the description, its channels' files (an
+/// ISO-MME test whole), the calibration file.
+pub fn inputs(path: &Path, d: &TestDescription) -> Vec<PathBuf> {
+    let mut v = vec![path.to_path_buf()];
+    for r in &d.channels.refs {
+        let p = match r {
+            ChannelRef::File(p) => p,
+            ChannelRef::IsoMme { test, .. } => test,
+            ChannelRef::Column { file, .. } => file,
+        };
+        // A test named by its .mme or .chn: its whole folder.
+        let p = match p.extension().and_then(|e| e.to_str()) {
+            Some(e) if matches!(e.to_ascii_lowercase().as_str(), "mme" | "chn") => {
+                p.parent().map_or(p.clone(), Path::to_path_buf)
+            }
+            _ => p.clone(),
+        };
+        if !v.contains(&p) {
+            v.push(p);
+        }
+    }
+    v.push(match &d.package.calibration {
+        Calibration::ErrorTerms { path, .. } => path.clone(),
+        Calibration::Coefficients(p) => p.clone(),
+    });
+    v
+}
+
 /// The paths of one test: its description, what it reads, what it writes.
 #[derive(Debug, Clone)]
 pub struct TestFiles {
@@ -159,11 +188,11 @@ pub struct TestFiles {
 
 impl TestFiles {
     /// The test `index` of the batch, described at `path`: its inputs are
-    /// those of [`super::run::inputs`] (an ISO-MME folder with the files in
+    /// those of [`inputs`] (an ISO-MME folder with the files in
     /// it), its outputs the description's csv and ISO-MME test.
     pub fn new(index: usize, path: &Path, d: &TestDescription) -> TestFiles {
         let mut items = vec![Item::new(Some(index), Role::Description, path)];
-        for p in super::run::inputs(path, d).iter().skip(1) {
+        for p in inputs(path, d).iter().skip(1) {
             let mut all = Vec::new();
             with_contents(p, &mut all);
             items.extend(all.iter().map(|q| Item::new(Some(index), Role::Input, q)));

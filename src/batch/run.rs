@@ -20,11 +20,11 @@
 //! is kept but its summary row, so a batch needs `jobs` records at a time,
 //! whatever the number of tests.
 
-use super::files::{batch_conflict, own_conflict, TestFiles};
+use super::files::{batch_conflict, inputs, own_conflict, TestFiles};
 use super::test::{process, write_outputs, Corrected};
 use anyhow::{bail, Context, Result};
 use nap_core::criteria::Summary;
-use nap_io::description::{read_description_path, Calibration, ChannelRef, TestDescription};
+use nap_io::description::{read_description_path, TestDescription};
 use nap_io::summary::{csv_header, read_csv_path, write_csv};
 use nap_plot::{six_panel_svg, TestSection, TestTraces};
 use rayon::prelude::*;
@@ -77,7 +77,7 @@ pub struct Outcome {
 pub struct BatchReport {
     /// One per description.
     pub outcomes: Vec<Outcome>,
-    /// With [`BatchOptions::html`]: the page of each test that ran, in the
+    /// With [`BatchOptions::page`]: the page of each test that ran, in the
     /// order of the descriptions.
     pub pages: Vec<TestSection>,
 }
@@ -181,34 +181,6 @@ fn extreme(path: &Path, newest: bool) -> Option<SystemTime> {
         });
     }
     best.or_else(|| meta.modified().ok())
-}
-
-/// The files a test reads: the description, its channels' files (an
-/// ISO-MME test whole), the calibration file.
-pub fn inputs(path: &Path, d: &TestDescription) -> Vec<PathBuf> {
-    let mut v = vec![path.to_path_buf()];
-    for r in &d.channels.refs {
-        let p = match r {
-            ChannelRef::File(p) => p,
-            ChannelRef::IsoMme { test, .. } => test,
-            ChannelRef::Column { file, .. } => file,
-        };
-        // A test named by its .mme or .chn: its whole folder.
-        let p = match p.extension().and_then(|e| e.to_str()) {
-            Some(e) if matches!(e.to_ascii_lowercase().as_str(), "mme" | "chn") => {
-                p.parent().map_or(p.clone(), Path::to_path_buf)
-            }
-            _ => p.clone(),
-        };
-        if !v.contains(&p) {
-            v.push(p);
-        }
-    }
-    v.push(match &d.package.calibration {
-        Calibration::ErrorTerms { path, .. } => path.clone(),
-        Calibration::Coefficients(p) => p.clone(),
-    });
-    v
 }
 
 /// Whether the outputs of the test at `path` are newer than all its inputs.

@@ -41,8 +41,8 @@
 //! index, and the sums are added in a fixed order, so the result does not
 //! depend on the number of threads.
 
-use crate::calib::Normal;
 use crate::field::field_run;
+use crate::random::Normal;
 use crate::run::Method;
 use crate::signal::Signal;
 use crate::system::{SystemError, SystemMatrices};

@@ -28,6 +28,7 @@ pub mod grid;
 pub mod interp;
 pub mod lab;
 pub mod nine;
+pub mod random;
 pub mod residual;
 pub mod run;
 pub mod sensors;

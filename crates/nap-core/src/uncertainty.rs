@@ -27,7 +27,7 @@
 //!   origin x sensor is `S012 E013 - S013 E012`): first order calls them
 //!   certain, second order gives their spread.
 //! * [`monte_carlo`]: `draws` error-term sets drawn with the project's seeded
-//!   normal generator ([`crate::calib::Normal`]), each through the exact
+//!   normal generator ([`crate::random::Normal`]), each through the exact
 //!   model; the sample mean and covariance, with their own sampling error
 //!   ([`MonteCarlo::se_mean`], [`MonteCarlo::se_sd`]).
 //!
@@ -50,11 +50,11 @@
 //! (indices modulo 3). With the report's `sigma(e2) = sigma(e3)` the choice
 //! does not matter.
 
-use crate::calib::Normal;
 use crate::coefficients::{coefficient_rows, Channel, Coefficients, Model, PER_CHANNEL};
 use crate::constants::G;
 use crate::dual::{Dual, HyperDual, Real};
 use crate::error_terms::{Arms, ErrorTerms, Sensor};
+use crate::random::Normal;
 use nalgebra::DMatrix;
 use thiserror::Error;
 

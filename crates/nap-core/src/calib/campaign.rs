@@ -2,8 +2,9 @@
 //! ([`Campaign::runs`]) and their simulation through the laboratory model
 //! ([`simulate`]).
 
-use super::noise::{Noise, Normal};
+use super::noise::Noise;
 use crate::constants::G;
+use crate::random::Normal;
 use crate::signal::{Pulse, PulseSet};
 use crate::{lab_run, SystemMatrices, TimeGrid, TraceSample, Vec3};
 use std::f64::consts::{FRAC_PI_2, PI};

@@ -812,7 +812,7 @@ fn fit_record(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::calib::Normal;
+    use crate::random::Normal;
     use crate::{Vec3, Vec6};
     use std::f64::consts::PI;
 

@@ -58,15 +58,17 @@
 //! [`Campaign`] lists the runs of Table 3-1 ([`PlannedRun`]) and [`simulate`]
 //! runs one through the laboratory model ([`crate::lab_run`]), with optional
 //! Gaussian noise on the measured channels from the small seeded generator
+//! [`Normal`] (of [`crate::random`], re-exported here beside [`Noise`]).
 
 mod campaign;
 mod fit;
 mod noise;
 
+pub use crate::random::Normal;
 pub use campaign::{simulate, simulate_stream, Campaign, PlannedRun};
 pub use fit::{
     coefficient_unit, fit, sample_regressors, term_name, test_for_term, CalibError, Calibration,
     Record, RecordFit, EXACT_RESIDUAL, MIN_EXCITATION_RMS, MIN_RELATIVE_SINGULAR_VALUE,
     NULL_SUPPORT, RECORD_PREFERENCE, STEADY_FRACTION,
 };
-pub use noise::{Noise, Normal, ANGULAR_NOISE_PER_G};
+pub use noise::{Noise, ANGULAR_NOISE_PER_G};

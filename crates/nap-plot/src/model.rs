@@ -12,13 +12,6 @@ use std::borrow::Cow;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Rgb(pub u8, pub u8, pub u8);
 
-impl Rgb {
-    /// `#rrggbb`, as CSS and SVG write it.
-    pub fn hex(self) -> String {
-        format!("#{:02x}{:02x}{:02x}", self.0, self.1, self.2)
-    }
-}
-
 /// The colours given to a chart's series in order, when a series names none:
 /// the Okabe-Ito palette (Okabe & Ito, "Color Universal Design", 2002), which
 /// stays distinguishable to readers with the common colour-vision deficiencies
@@ -86,12 +79,6 @@ impl<'a> Series<'a> {
             color: None,
             width: None,
         }
-    }
-
-    /// The same series drawn `width` pixels wide (at least 1).
-    pub fn with_width(mut self, width: u32) -> Series<'a> {
-        self.width = Some(width.max(1));
-        self
     }
 
     /// The same series drawn in `color`.

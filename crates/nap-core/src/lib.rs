@@ -13,6 +13,7 @@
 //!
 //! There is no I/O here; the file formats live in `nap-io`.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod bands;
 pub mod calib;

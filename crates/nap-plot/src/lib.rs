@@ -28,6 +28,7 @@
 //! every number in the pictures comes from integer pixel positions or from
 //! tick values that are exact decimals.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 mod decimate;
 mod error;

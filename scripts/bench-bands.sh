@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Bands on a long record through the binaries (issue 15 part 2's speed
-# target: 1,000 coefficient draws on a 1e5-sample record in <= 30 s):
+# Bands on a long record through the binaries (the speed target of
+# docs/PERFORMANCE.md: 1,000 coefficient draws on a 1e5-sample record in
+# <= 30 s):
 # naplab writes a 100,000-sample record (Test 7's package, half-sines of
 # 2,000 / -1,500 rad/s^2 and 30 g over 0.1 s at 1e6 samples/s), naptol a
 # calibration-sized covariance, then `napfld --covariance --draws N` is

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# naprun at scale (issue 13 section 4): time and peak memory of batches of
+# naprun at scale (docs/PERFORMANCE.md): time and peak memory of batches of
 # synthetic tests of SAMPLES samples, by the number of tests and of jobs.
 #
 #   scripts/bench-batch.sh [SAMPLES] [COUNTS...]     # 100000 50 100 200

@@ -40,8 +40,8 @@ for cmd in "${tools[@]}"; do
   done
 done
 echo "input $(du -h "$work/in.txt" | cut -f1), output $(du -h "$work/out.csv" | cut -f1), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
-# napinj, end to end: the criteria of a 1,000,000-sample trace (issue 12's
-# target: <= 0.5 s). Two records: napfld's output above (smooth, every
+# napinj, end to end: the criteria of a 1,000,000-sample trace (the
+# target: <= 0.5 s, docs/PERFORMANCE.md). Two records: napfld's output above (smooth, every
 # window worth a look), and one head impact at 100 kHz over 10 s (naplab's
 # trace of ERTERM009: 80 g for 10 ms, 6,000 rad/s^2 for 12 ms).
 end=$(awk -v n="$n" 'BEGIN { printf "%.5f", (n - 1) * 1e-5 }')

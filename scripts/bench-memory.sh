@@ -1,6 +1,6 @@
 #!/bin/sh
 # Peak memory (max RSS, /usr/bin/time) of nap9, expfile and uds2ascii against
-# the length of their channels (issue 11 item 9): nap9 and expfile stream
+# the length of their channels (docs/PERFORMANCE.md): nap9 and expfile stream
 # their channels, so their peak must stay flat in the length (<= 64 MB at
 # 1e7 samples); uds2ascii holds one file, no more than its header announces;
 # a stream that is not a UDS file is refused at its first record.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # napfld measured side by side, in one run, against the floor of its own
-# text work and against a base build (issue 10, "Speed"; docs/PERFORMANCE.md):
+# text work and against a base build (docs/PERFORMANCE.md):
 #
 #   * CPU (user + sys) of napfld over CPU of the floor program
 #     (crates/nap-io/examples/csv_floor.rs: parse every number of the

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# naplab --input against napfld on the same 7-column record (issue 11 item
-# 6: naplab read its input in quadratic time and held it whole; the target
-# is within 2x of napfld's time and memory flat in length). Both run side by
+# naplab --input against napfld on the same 7-column record
+# (docs/PERFORMANCE.md: naplab once read its input in quadratic time and
+# held it whole; the target is within 2x of napfld's time and memory flat in
+# length). Both run side by
 # side in pairs A B A B ... (A = naplab, B = napfld), each timed by
 # /usr/bin/time, the ratios taken pair by pair (so a drift in the machine's
 # speed falls on both), at 1e5 and 1e6 samples, output to /dev/null. Prints

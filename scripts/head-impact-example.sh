@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A worked head impact through the tools (issue 12): the package's measured
-# channels CFC-filtered (napcfc), corrected (napfld), moved from the package
+# A worked head impact through the tools: the package's measured channels
+# CFC-filtered (napcfc), corrected (napfld), moved from the package
 # origin to the head's centre of gravity (napfld --at) and summarised
 # (napinj). Prints a Markdown section; scripts/verify-report.sh ends with it.
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Opens nap-plot's index.html in a real browser (issue 14 part 3): headless
+# Opens nap-plot's index.html in a real browser: headless
 # Chromium from Debian's packages loads a series page, takes a screenshot and
 # dumps the DOM; the test (crates/nap-plot/tests/browser.rs) checks that the
 # screenshot is not blank, that the page logged nothing and raised no script

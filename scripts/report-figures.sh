@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Draws the report's verification figures from our runs (issue 14, part 2)
+# Draws the report's verification figures from our runs (docs/VERIFICATION.md)
 # with napplot, each with the value the report publishes marked on it:
 #
 #   fig66-test20-uncorrected.svg  Figure 66 (Test 20, ERTERM012, before

@@ -2,13 +2,13 @@
 # Reruns the report's verification and sensitivity runs (DOT HS-807-370,
 # Sections 5-7) through the command-line tools only, and prints Markdown
 # tables: the report's figure where it gives one, ours with Euler (NAPFLDEUL)
-# and ours with RK4; then the studies of issue 15 (docs/REPORT-STUDIES.md),
-# which rerun the report's own programs as listed (scripts/naplabg.awk and
+# and ours with RK4; then the studies of docs/REPORT-STUDIES.md, which
+# rerun the report's own programs as listed (scripts/naplabg.awk and
 # napfld --method rk4-frozen), the sample-rate study, the unused matrices and
 # the Table 3-1 campaign against kinematics; then a worked head impact
 # through napcfc, napfld --at and napinj (scripts/head-impact-example.sh).
 # The report's figures are redrawn from these runs into docs/figures/
-# (scripts/report-figures.sh, issue 14) and linked from the tables.
+# (scripts/report-figures.sh) and linked from the tables.
 #
 #   scripts/verify-report.sh > docs/VERIFICATION.md
 #
@@ -223,7 +223,7 @@ cat <<'TAIL'
 TAIL
 
 # ---------------------------------------------------------------------------
-# Studies of issue 15: the report's own programs as listed
+# Studies of the report's own programs as listed
 # (docs/REPORT-STUDIES.md). scripts/naplabg.awk is NAPLABG with its RKDIF as
 # listed; napfld --method rk4-frozen is NAPFLDRK as listed.
 
@@ -599,7 +599,7 @@ done | sort -t'|' -k1,1 -k2,2n | awk -F'|' -v claims="$(printf '%s\n' "${claims[
     else { runs = runs ", " $2; if ($3 != ex) ex = ex "; " $3; if ($4 != dvs) dvs = dvs ", " $4 } }
   END { flush() }'
 
-# The worked head impact of issue 12: filtering, correction, the CG
+# The worked head impact: filtering, correction, the CG
 # transfer and the criteria (its own section, after the report's).
 scripts/head-impact-example.sh
 scripts/series-example.sh

@@ -15,7 +15,8 @@ use nap_io::delimited::{DelimitedOptions, TimeColumn};
 use nap_io::isomme::{Fill, IsoUnit};
 use nap_io::numbers::fmt_f64;
 
-/// The six analytic input flags (DESIGN "PULSES"); each defaults to zero.
+/// The six analytic input flags (`nap_core::Pulse`: halfsine, sine, const);
+/// each defaults to zero.
 #[derive(Debug, Clone, Args)]
 pub struct PulseArgs {
     /// Angular acceleration about x (rad/s^2): halfsine:PEAK,DURATION |
@@ -172,7 +173,7 @@ impl ChannelFlags {
 }
 
 /// The processing flags of each raw channel that expfile and nap9 share:
-/// the zero-offset correction and the CFC filter (issue 12, SAE J211-1).
+/// the zero-offset correction and the CFC filter (SAE J211-1).
 #[derive(Debug, Clone, Args)]
 pub struct ProcessFlags {
     /// Filter each channel with the SAE J211-1 CFC filter of class N (Hz:

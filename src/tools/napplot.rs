@@ -1,6 +1,6 @@
-//! napplot: pictures of traces, 7-column files and channels (issue 14), as
-//! SVG or PNG. The reading and the chart assembly are `nap_plot::figure`
-//! (over nap-io's readers); this file is the command line.
+//! napplot: pictures of traces, 7-column files and channels, as SVG or PNG. The
+//! reading and the chart assembly are `nap_plot::figure` (over nap-io's
+//! readers); this file is the command line.
 
 use crate::cli::{figure_error, main_with, parse_finite, parse_step};
 use anyhow::{bail, Result};

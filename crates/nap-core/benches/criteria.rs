@@ -1,7 +1,7 @@
 //! Criteria and the CFC filter on 1,000,000-sample records.
 //!
-//! `cargo bench -p nap-core --bench criteria`; the target (issue 12) is the
-//! summary of a 1e6-sample record in <= 0.5 s. Two records:
+//! `cargo bench -p nap-core --bench criteria`; the target
+//! (docs/PERFORMANCE.md) is the summary of a 1e6-sample record in <= 0.5 s. Two records:
 //!
 //! - `impact-100kHz`: 10 s at 100 kHz, quiet (a couple of g of noise) but
 //!   for one head impact (a 10 ms, 80 g linear half-sine, angular pulses

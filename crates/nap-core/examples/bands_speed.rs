@@ -1,5 +1,5 @@
-//! Times Monte Carlo bands (issue 15's speed target: 1,000 draws on a
-//! 1e5-sample record in <= 30 s):
+//! Times Monte Carlo bands (the speed target of docs/PERFORMANCE.md: 1,000
+//! draws on a 1e5-sample record in <= 30 s):
 //! `cargo run --release -p nap-core --example bands_speed [DRAWS] [SAMPLES]`.
 
 use nap_core::bands::monte_carlo_bands;

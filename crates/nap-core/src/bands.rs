@@ -1,6 +1,6 @@
-//! Bands on corrected traces (issue 15, part 2, library side): how far the
-//! field correction of one measured record could be off because the
-//! package's coefficients are uncertain.
+//! Bands on corrected traces (docs/UNCERTAINTY.md, "Bands on a corrected trace
+//! (library side of part 2)"): how far the field correction of one measured
+//! record could be off because the package's coefficients are uncertain.
 //!
 //! Given the mean and covariance of the 78 coefficients
 //! ([`CoefficientCovariance`], from `uncertainty` or from a calibration) and

@@ -9,9 +9,9 @@ pub const G: f64 = 386.089;
 /// measurement noise by more than 1e12 and the result means nothing.
 pub const MAX_CONDITION: f64 = 1e12;
 
-/// Fraction of a time step within which a requested end time counts as
-/// landing on a step (DESIGN: "an end within dt/1000 of a step counts").
-/// NAPFLDEUL used the same DTIME/1000 slack (its ETIME).
+/// Fraction of a time step within which a requested end time counts as landing
+/// on that step: an end within dt/1000 of a step counts. NAPFLDEUL used the
+/// same DTIME/1000 slack (its ETIME).
 pub const END_SLACK: f64 = 1e-3;
 
 /// Relative slack, in sample intervals, allowed when a requested time lies
@@ -29,15 +29,15 @@ pub const DT_TOLERANCE: f64 = 1e-6;
 /// below any sample spacing, far above decimal rounding.
 pub const TIME_SLACK: f64 = 1e-3;
 
-/// Fraction of a sample interval by which a time stamp of a uniformly
-/// sampled record may miss its place on the record's grid (naplab and
-/// napfld `--input`; [`crate::decimal::UniformCheck`] and
-/// docs/FORMATS-UNIFORMITY.md). Far above the rounding of stamps written to
-/// nine or more significant digits (5e-9 of t: a thousandth of an interval
-/// for records of up to 2e5 samples at that precision, any length in
-/// shortest round-trip form), far below a stamp moved by a visible part of
-/// an interval (the 0.3 of issue 11's 0.019 -> 0.0193 at 1 ms), which
-/// would bend the interpolated input without a word.
+/// Fraction of a sample interval by which a time stamp of a uniformly sampled
+/// record may miss its place on the record's grid (naplab and napfld `--input`;
+/// [`crate::decimal::UniformCheck`] and docs/FORMATS-UNIFORMITY.md). Far above
+/// the rounding of stamps written to nine or more significant digits (5e-9 of
+/// t: a thousandth of an interval for records of up to 2e5 samples at that
+/// precision, any length in shortest round-trip form), far below a stamp moved
+/// by a visible part of an interval (0.3 of one at 1 ms for a stamp 0.019
+/// written as 0.0193, docs/FORMATS-UNIFORMITY.md), which would bend the
+/// interpolated input without a word.
 pub const UNIFORM_TOLERANCE: f64 = 1e-3;
 
 /// Relative tolerance (of the larger |t|, at least 1 s) within which a run's

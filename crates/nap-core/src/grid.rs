@@ -137,7 +137,7 @@ mod tests {
 
     #[test]
     fn an_end_within_a_thousandth_of_a_step_counts() {
-        // DESIGN: "an end within dt/1000 of a step counts".
+        // An end within dt/1000 of a step counts (constants::END_SLACK).
         assert_eq!(TimeGrid::new(0.0, 0.1 - 5e-7, 0.001).unwrap().steps, 100);
         assert_eq!(TimeGrid::new(0.0, 0.1 + 5e-7, 0.001).unwrap().steps, 100);
         assert_eq!(TimeGrid::new(0.0, 0.1 - 2e-6, 0.001).unwrap().steps, 99);

@@ -1,6 +1,6 @@
 //! Sensor tolerances -> the uncertainty of the 78 system coefficients
-//! (issue 15; the propagation that Appendix A Section 3 does by hand for the
-//! 13 coefficients of the uncorrected `wdot_x`, equations A-48..A-76).
+//! (docs/UNCERTAINTY.md; the propagation that Appendix A Section 3 does by hand
+//! for the 13 coefficients of the uncorrected `wdot_x`, equations A-48..A-76).
 //!
 //! # What is propagated
 //!

@@ -1,5 +1,5 @@
-//! Long records: a chart of 10^6 samples (issue 14 asks for "well under a
-//! second"). Three stages: the min/max decimation alone, the whole SVG
+//! Long records: a chart of 10^6 samples (drawn in well under a second,
+//! docs/PERFORMANCE.md). Three stages: the min/max decimation alone, the whole SVG
 //! (checks, decimation, drawing), and the SVG plus its PNG.
 //!
 //! `cargo bench -p nap-plot --bench decimate`.

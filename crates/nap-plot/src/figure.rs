@@ -51,7 +51,7 @@ const MAX_TITLE: usize = 90;
 pub const FIRST_CURVE_WIDTH: u32 = 6;
 
 /// The k of the bands napplot draws by default: value +- 2 sd, about 95 %
-/// of a normal error (the coverage issue 15's calibration test checks).
+/// of a normal error (the coverage crates/nap-core/tests/bands.rs checks).
 pub const DEFAULT_BAND_K: f64 = 2.0;
 
 /// The band `values +- k sd`, sample by sample, labelled `±k sd`

@@ -1,6 +1,6 @@
-//! Pictures of nap's traces (issue 14): charts of values against time as
-//! SVG and PNG, the standard six-panel page of a test, and one
-//! self-contained `index.html` for a test series.
+//! Pictures of nap's traces: charts of values against time as SVG and PNG, the
+//! standard six-panel page of a test, and one self-contained `index.html` for a
+//! test series.
 //!
 //! The report's evidence is its figures (DOT HS-807-370, Figures 45, 46, 60,
 //! 61 and 66-76, drawn with METAGRAPH); these are the means to redraw them

@@ -26,9 +26,9 @@ pub const PALETTE: [Rgb; 7] = [
     Rgb(0x33, 0x33, 0x33), // near black
 ];
 
-/// A shaded band around a series, such as its value +- k sigma (issue 15):
-/// the area between `lower` and `upper`, sample by sample at the series'
-/// times.
+/// A shaded band around a series, such as its value +- k sigma
+/// (docs/UNCERTAINTY.md): the area between `lower` and `upper`, sample by
+/// sample at the series' times.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Band<'a> {
     /// Lower bound at each time of the series.

@@ -5,7 +5,7 @@
 //! that kind, keeping only the parameters asked for:
 //!
 //! * a **trace** (naplab's and napfld's output, csv or the report's NAPLABG
-//!   layout; DESIGN.md "Trace file"): the 15 parameters of the report's
+//!   layout; docs/FORMATS.md "Trace file"): the 15 parameters of the report's
 //!   Table 1 after the time, `wx wy wz` in rad/s, `rx ry rz qdotx qdoty
 //!   qdotz` in g (the file's unit), `wdotx ... gdotz` in rad/s²; a csv
 //!   trace with bands (`napfld --covariance`'s, [`nap_io::bands`]) also

@@ -9,14 +9,14 @@
 //! 5. angular acceleration x, y, z and resultant (rad/s²), peak marked;
 //! 6. angular velocity x, y, z and resultant (rad/s), peak marked.
 //!
-//! The axes are SAE J211's head axes, as napinj reports them (DESIGN.md);
-//! the resultant is the Euclidean norm of the three components at each
-//! sample, the quantity HIC is computed from (FMVSS 208, S6.2).
+//! The axes are SAE J211's head axes, as napinj reports them (docs/CRITERIA.md,
+//! "Head frame"); the resultant is the Euclidean norm of the three components
+//! at each sample, the quantity HIC is computed from (FMVSS 208, S6.2).
 //!
-//! [`add_bands`] shades a band (value +- k sd, issue 15) round each
-//! component that has one; the resultants get none: a trace with bands
-//! carries no standard deviation of a norm, and one made up from the
-//! components' would need their correlations, which the file does not hold.
+//! [`add_bands`] shades a band (value +- k sd, docs/UNCERTAINTY.md) round each
+//! component that has one; the resultants get none: a trace with bands carries
+//! no standard deviation of a norm, and one made up from the components' would
+//! need their correlations, which the file does not hold.
 
 use std::borrow::Cow;
 
@@ -45,8 +45,8 @@ pub const UNIT_ANGULAR_ACC: &str = "rad/s²";
 /// Unit of angular velocity.
 pub const UNIT_ANGULAR_VEL: &str = "rad/s";
 
-/// The columns of napinj's summary row (DESIGN.md) with their units, as the
-/// HTML table heads them; "" for a number without a unit.
+/// The columns of napinj's summary row (docs/CRITERIA.md, "The summary") with
+/// their units, as the HTML table heads them; "" for a number without a unit.
 pub const SUMMARY_COLUMNS: [(&str, &str); 19] = [
     ("record", ""),
     ("hic15", ""),

@@ -48,17 +48,17 @@ pub const STEADY_FRACTION: f64 = 1e-6;
 /// signal that is zero but not exactly (a sine sampled at a multiple of its
 /// frequency leaves about 1e-10 g). Without it the group scaling would
 /// blow such noise up to a full column, and the fit would report
-/// coefficients fitted to rounding (issue 11).
+/// coefficients fitted to rounding.
 pub const MIN_EXCITATION_RMS: [f64; 4] = [0.0, 1e-6, 1e-6, 1e-6 * crate::constants::G];
 
 /// Residual RMS of a per-record fit, relative to the largest RMS of the
-/// record's columns (its regressors and its channels' errors, the scale of
-/// the rounding in its numbers), at or below which the record determines
-/// the channel's coefficients exactly (a noiseless record: all that is left
-/// is rounding). Its deviations from the campaign are then not measured in
-/// standard errors (a ratio of two rounding errors, the "-83" of issue 11)
-/// but reported as exact. The noise of any real rig leaves residuals many
-/// orders above it.
+/// record's columns (its regressors and its channels' errors, the scale of the
+/// rounding in its numbers), at or below which the record determines the
+/// channel's coefficients exactly (a noiseless record: all that is left is
+/// rounding). Its deviations from the campaign are then not measured in
+/// standard errors (a ratio of two rounding errors, which can come out at
+/// any size) but reported as exact. The noise of any real rig leaves
+/// residuals many orders above it.
 pub const EXACT_RESIDUAL: f64 = 1e-9;
 
 /// Iteration limit of the SVD (nalgebra's implicit-shift QR); a 13 x 13

@@ -21,7 +21,7 @@ cd "$(dirname "$0")/.."
 repo=$PWD
 base=${1:-$(git merge-base HEAD main)}
 work=$(mktemp -d)
-tools="conv creatmat expfile nap9 napcal napfld naplab uds2ascii"
+tools="conv creatmat expfile nap9 napcal napcfc napfld napinj naplab napplot naprun naptol uds2ascii"
 # The most of a tool's stdin that is recorded (see the wrapper below).
 stdin_cap=$((64 << 20))
 saved="$work/saved"

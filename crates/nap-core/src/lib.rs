@@ -13,6 +13,7 @@
 //!
 //! There is no I/O here; the file formats live in `nap-io`.
 #![deny(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod bands;
 pub mod calib;
@@ -31,6 +32,7 @@ pub mod kinematics;
 pub mod lab;
 pub mod layout;
 pub mod nine;
+pub mod random;
 pub mod residual;
 pub mod run;
 pub mod sensors;

@@ -311,3 +311,28 @@ mod tests {
         );
     }
 }
+
+/// `--layout NAME|FILE`: the package's sensor layout (docs/FORMATS.md,
+/// "Sensor layouts"); the report's 3-2-2-2 when not given.
+#[derive(Debug, Clone, Default, Args)]
+pub struct LayoutFlag {
+    /// The package's sensor layout: 3-2-2-2 (the default: the report's
+    /// nine accelerometers), 3-3-3 (three triaxial clusters on a circle,
+    /// Appendix A2), 3-2-1 (six accelerometers, Figure A-1a), or a layout
+    /// file (TOML: name, unit, [[sensor]] label, at, axis, kind;
+    /// testdata/layouts has examples). The error-term file then has one row
+    /// per sensor in the layout's order.
+    #[arg(long, value_name = "NAME|FILE")]
+    pub layout: Option<String>,
+}
+
+impl LayoutFlag {
+    /// The layout named (3-2-2-2 if none): a built-in or a layout file,
+    /// refused with the file's own message.
+    pub fn resolve(&self) -> Result<nap_core::Layout> {
+        match &self.layout {
+            None => Ok(nap_core::Layout::nap_3222()),
+            Some(spec) => Ok(nap_io::layout_file::resolve(spec)?),
+        }
+    }
+}

@@ -18,7 +18,7 @@ mod run;
 mod usage;
 mod values;
 
-pub use flags::{ChannelFlags, ProcessFlags, PulseArgs, RunFlags};
+pub use flags::{ChannelFlags, LayoutFlag, ProcessFlags, PulseArgs, RunFlags};
 pub use hints::{
     cfc_error, channel_error, coefficients, error_terms, figure_error, model_input, record_error,
     reference_error, trace, wrong_tool,

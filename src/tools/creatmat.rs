@@ -1,7 +1,9 @@
 //! creatmat: error-term matrix -> system matrices (the report's CREATMAT,
 //! Appendix G).
 
-use crate::cli::{error_terms, main_with, parse_hinted, wrong_tool, FlagHint, ModelArg};
+use crate::cli::{
+    error_terms, main_with, parse_hinted, wrong_tool, FlagHint, LayoutFlag, ModelArg,
+};
 use anyhow::{Context, Result};
 use clap::Parser;
 use nap_core::decimal::Short;
@@ -37,6 +39,8 @@ struct Args {
     /// as printed, to reproduce CREATMAT's numbers).
     #[arg(long, value_enum, default_value_t = ModelArg::Exact)]
     model: ModelArg,
+    #[command(flatten)]
+    layout: LayoutFlag,
 }
 
 /// Tips for flags creatmat does not have, where clap's guess (`-- --errors`,
@@ -65,7 +69,15 @@ fn run(args: Args) -> Result<()> {
         .input(&args.errfile)
         .output(args.output.as_deref())
         .check()?;
-    let terms = nap_io::erterm::read_error_terms_path(&args.errfile)
+    let layout = args.layout.resolve()?;
+    if args.model == ModelArg::Report && !layout.is_nap_3222() {
+        anyhow::bail!(
+            "--model report is Figure 2-2 as printed, the 3-2-2-2's formulas; layout {} has \
+             no printed formulas (use --model exact or first-order)",
+            layout.name()
+        );
+    }
+    let terms = nap_io::erterm::read_error_terms_path_for(&args.errfile, &layout)
         .map_err(|e| wrong_tool(e.into(), &args.errfile, error_terms))?;
     let name = nap_io::output::display_name(&args.errfile, true);
     if let Some(w) = one_sample_warning(&terms, &name) {
@@ -81,8 +93,14 @@ fn run(args: Args) -> Result<()> {
         ModelArg::FirstOrder => "first-order",
         ModelArg::Report => "report",
     };
+    // The 3-2-2-2's header stays as it always was; another layout is named.
+    let layout_note = if layout.is_nap_3222() {
+        String::new()
+    } else {
+        format!(", layout {}", layout.name())
+    };
     let header = [format!(
-        "nap creatmat {} from {} (model {model})",
+        "nap creatmat {} from {} (model {model}{layout_note})",
         env!("CARGO_PKG_VERSION"),
         args.errfile
     )];

@@ -2,15 +2,22 @@
 
 use crate::cli::{
     error_terms, gap_warner, main_with, one_stdin, parse_hinted, record_error, wrong_tool,
-    FlagHint, FormatArg, InterpArg, ModelArg, PulseArgs, RunFlags,
+    FlagHint, FormatArg, InterpArg, LayoutFlag, ModelArg, PulseArgs, RunFlags,
 };
-use anyhow::Result;
+use anyhow::{bail, Result};
 use clap::Parser;
+use nap_core::constants::G;
 use nap_core::decimal::Short;
-use nap_core::{lab_run, Coefficients, SampleStream, SystemMatrices, TimeGrid, TraceSample};
+use nap_core::layout::SensorKind;
+use nap_core::sensors::sensor_outputs;
+use nap_core::{
+    lab_run, Coefficients, ErrorTerms, SampleStream, SystemMatrices, TimeGrid, TraceSample, Vec3,
+};
 use nap_io::input::true_samples_ahead;
+use nap_io::numbers::push_f64;
 use nap_io::output::{create_output, display_name, RunFiles};
 use nap_io::trace::{parallel_trace_writer, ReportHeader};
+use std::io::Write;
 use std::process::ExitCode;
 
 /// Known true motion -> what the package reports (the laboratory model,
@@ -23,6 +30,12 @@ use std::process::ExitCode;
 /// accelerations in g) whose r*/wdot* columns are the true inputs and
 /// q*/g* the package's output. --dt, --start and --end default to the error
 /// file's DTIME, STIME and FTIME.
+///
+/// With --layout, the package is of that layout (its error file has one
+/// row per sensor) and q*/g* are its combined signals, which for 3-3-3 and
+/// 3-2-1 hold angular-velocity products. --raw FILE also writes what each
+/// sensor reads, a CSV column per sensor (accelerometers in g, rate sensors
+/// in rad/s), for nap9 --channel LABEL=FILE:LABEL.
 #[derive(Parser, Debug)]
 #[command(
     version,
@@ -61,6 +74,13 @@ struct Args {
     /// Output trace file (default stdout).
     #[arg(short, long, value_name = "FILE")]
     output: Option<String>,
+    #[command(flatten)]
+    layout: LayoutFlag,
+    /// Also write each sensor's reading at every sample: a CSV with a
+    /// header `time,LABEL,...` (the layout's labels), accelerometers in g,
+    /// rate sensors in rad/s.
+    #[arg(long, value_name = "FILE")]
+    raw: Option<String>,
 }
 
 /// naplab's defaults, in the help of the run flags it shares with napfld.
@@ -106,18 +126,68 @@ const HINTS: [FlagHint; 4] = [
 const FORMAT_THREADS: usize = 2;
 
 /// Writes every sample of a run, formatted on their own threads (see
-/// `nap_io::pipeline`); the output file appears only if all went well.
+/// `nap_io::pipeline`), and each sensor's reading to `--raw`; the output
+/// files appear only if all went well.
 fn write_run(
     run: impl Iterator<Item = Result<TraceSample>>,
     header: &ReportHeader,
+    terms: &ErrorTerms,
     args: &Args,
 ) -> Result<()> {
     let out = create_output(args.output.as_deref())?;
+    let mut raw = match &args.raw {
+        Some(path) => {
+            let mut f = std::io::BufWriter::new(create_output(Some(path))?);
+            let labels = terms.layout.labels();
+            writeln!(f, "time,{}", labels.join(","))?;
+            Some(f)
+        }
+        None => None,
+    };
     let mut sink = parallel_trace_writer(out, args.format.into(), header, FORMAT_THREADS)?;
+    let mut line = Vec::new();
     for s in run {
-        sink.write(s?)?;
+        let s = s?;
+        if let Some(f) = raw.as_mut() {
+            write_readings(f, &mut line, terms, &s)?;
+        }
+        sink.write(s)?;
     }
-    Ok(sink.finish()?.commit()?)
+    let trace = sink.finish()?;
+    if let Some(f) = raw {
+        f.into_inner().map_err(|e| e.into_error())?.commit()?;
+    }
+    Ok(trace.commit()?)
+}
+
+/// One row of `--raw`: the time and every sensor's reading of the sample's
+/// true motion (A1-13, A1-23..A1-25 with the error terms), accelerometers
+/// in g.
+fn write_readings(
+    f: &mut impl Write,
+    line: &mut Vec<u8>,
+    terms: &ErrorTerms,
+    s: &TraceSample,
+) -> Result<()> {
+    let wdot = Vec3::new(s.truth[0], s.truth[1], s.truth[2]);
+    let a0 = Vec3::new(s.truth[3], s.truth[4], s.truth[5]);
+    line.clear();
+    push_f64(line, s.time);
+    for (q, spec) in sensor_outputs(terms, &a0, &wdot, &s.w)
+        .into_iter()
+        .zip(terms.layout.sensors())
+    {
+        line.push(b',');
+        push_f64(
+            line,
+            match spec.kind {
+                SensorKind::Accelerometer => q / G,
+                SensorKind::Rate => q,
+            },
+        );
+    }
+    line.push(b'\n');
+    Ok(f.write_all(line)?)
 }
 
 fn run(args: Args) -> Result<()> {
@@ -128,9 +198,32 @@ fn run(args: Args) -> Result<()> {
     let files = RunFiles::new()
         .input(&args.errors)
         .inputs(args.input.as_deref());
-    files.output(args.output.as_deref()).check()?;
+    files
+        .output(args.output.as_deref())
+        .outputs(args.raw.as_deref())
+        .check()?;
+    if args.raw.as_deref() == Some("-") && args.output.as_deref().is_none_or(|o| o == "-") {
+        bail!("--raw - and the trace would both go to stdout: give -o FILE or --raw FILE");
+    }
+    let layout = args.layout.resolve()?;
+    if !layout.is_nap_3222() {
+        if args.model == ModelArg::Report {
+            bail!(
+                "--model report is Figure 2-2 as printed, the 3-2-2-2's formulas; layout {} has \
+                 no printed formulas (use --model exact or first-order)",
+                layout.name()
+            );
+        }
+        if args.format == FormatArg::Report {
+            bail!(
+                "--format report is NAPLABG's layout, whose header holds a 3-2-2-2's nine \
+                 error-term rows; layout {} writes csv",
+                layout.name()
+            );
+        }
+    }
     let errors = display_name(&args.errors, true);
-    let terms = nap_io::erterm::read_error_terms_path(&args.errors)
+    let terms = nap_io::erterm::read_error_terms_path_for(&args.errors, &layout)
         .map_err(|e| wrong_tool(e.into(), &args.errors, error_terms))?;
     let coef = Coefficients::from_error_terms(&terms, args.model.into());
     let sys = SystemMatrices::from_coefficients(&coef);
@@ -152,7 +245,12 @@ fn run(args: Args) -> Result<()> {
     let header = ReportHeader::of_run(&terms, &grid);
     let Some(path) = &args.input else {
         let run = lab_run(sys, args.pulses.pulses(), grid, r.omega0());
-        return write_run(run.map(|s| s.map_err(anyhow::Error::from)), &header, &args);
+        return write_run(
+            run.map(|s| s.map_err(anyhow::Error::from)),
+            &header,
+            &terms,
+            &args,
+        );
     };
     // The record streams: read and parsed on a thread of its own ahead of
     // the model, never whole; an input that ends before the run says so
@@ -166,7 +264,7 @@ fn run(args: Args) -> Result<()> {
     let last = grid.t(grid.steps);
     let run = lab_run(sys, stream, grid, r.omega0())
         .map(|s| s.map_err(|e| record_error(path, e, Some(last))));
-    write_run(run, &header, &args)
+    write_run(run, &header, &terms, &args)
 }
 
 /// Runs the tool on the process's command line; its exit code.

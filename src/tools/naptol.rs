@@ -2,14 +2,14 @@
 //! coefficients (Appendix A Section 3 carried to every coefficient). The math
 //! is `nap_core::uncertainty`, the file `nap_io::covariance`.
 
-use crate::cli::{main_with, parse_arms, ModelArg};
+use crate::cli::{main_with, parse_arms, usage_error, LayoutFlag, ModelArg};
 use anyhow::{Context, Result};
 use clap::{Parser, ValueEnum};
 use nap_core::uncertainty::{
     coefficient_name, first_order, monte_carlo, second_order, SensorTolerance, Tolerances,
     COEFFICIENTS,
 };
-use nap_core::{Arms, ErrorTerms, Sensor};
+use nap_core::{Arms, ErrorTerms, Layout};
 use nap_io::fmt_f64;
 use nap_io::output::{create_output, RunFiles};
 use std::process::ExitCode;
@@ -25,6 +25,10 @@ use std::process::ExitCode;
 /// the one after that. Coefficients come from the exact model (or --model),
 /// in their own units: AA0 rad/s^2, AL0 in/s^2, AA10 rad/s^2 per in/s^2.
 /// Not included: sensor noise, omega0, sample rate, correlated errors.
+///
+/// With --layout, the package is of that layout (e.g. `--layout 3-3-3
+/// --arms 4` for Appendix A2's Table A2-4); a layout file's sensors must
+/// measure along x, y or z.
 #[derive(Parser, Debug)]
 #[command(
     version,
@@ -52,17 +56,19 @@ struct Args {
     /// Location sigma of every sensor along each axis, inches.
     #[arg(long, value_name = "IN", default_value = "0", value_parser = parse_sigma)]
     location: f64,
-    /// One sensor's own sigmas, e.g. `23=1,5%,3%,3%,0.01` (sensor label
-    /// location+direction as in an error file: 01 02 03 12 13 21 23 31 32;
-    /// bias g, scale, cross2, cross3, location in). Repeatable.
-    #[arg(long, value_name = "IJ=B,S,C2,C3,L", value_parser = parse_sensor)]
-    sensor: Vec<(Sensor, SensorTolerance)>,
+    /// One sensor's own sigmas, e.g. `23=1,5%,3%,3%,0.01` (the sensor's
+    /// label as in an error file: for the 3-2-2-2 location+direction, 01 02
+    /// 03 12 13 21 23 31 32; bias g, scale, cross2, cross3, location in).
+    /// Repeatable.
+    #[arg(long, value_name = "LABEL=B,S,C2,C3,L", value_parser = parse_sensor)]
+    sensor: Vec<(String, SensorTolerance)>,
     /// Moment arms (inches): one for all three locations, or rho_1,rho_2,rho_3.
     /// Required unless --nominal gives them.
     #[arg(long, value_name = "R|R1,R2,R3", value_parser = parse_arms)]
     arms: Option<Arms>,
-    /// Nominal error-term file (Appendix E layout) to vary about; its arms
-    /// are used unless --arms is given. Default: a perfect package.
+    /// Nominal error-term file (Appendix E layout, or the layout's) to vary
+    /// about; its arms are used unless --arms is given. Default: a perfect
+    /// package.
     #[arg(long, value_name = "FILE")]
     nominal: Option<String>,
     /// Propagation: `first-order` (J S J^T, exact Jacobian), `second-order`
@@ -81,6 +87,8 @@ struct Args {
     /// Output covariance file (default stdout; `-` is stdout).
     #[arg(short, long, value_name = "FILE")]
     output: Option<String>,
+    #[command(flatten)]
+    layout: LayoutFlag,
 }
 
 /// How to propagate.
@@ -114,21 +122,17 @@ fn parse_fraction(s: &str) -> Result<f64, String> {
     Ok(f)
 }
 
-/// `IJ=B,S,C2,C3,L`.
-fn parse_sensor(s: &str) -> Result<(Sensor, SensorTolerance), String> {
+/// `LABEL=B,S,C2,C3,L` (the label checked against the layout in `run`).
+fn parse_sensor(s: &str) -> Result<(String, SensorTolerance), String> {
     let (label, values) = s
         .split_once('=')
-        .ok_or_else(|| format!("expected IJ=B,S,C2,C3,L, found '{s}'"))?;
-    let sensor = Sensor::ALL
-        .into_iter()
-        .find(|x| x.label() == label.trim())
-        .ok_or_else(|| format!("no sensor '{label}': one of 01 02 03 12 13 21 23 31 32"))?;
+        .ok_or_else(|| format!("expected LABEL=B,S,C2,C3,L, found '{s}'"))?;
     let v: Vec<&str> = values.split(',').collect();
     let [b, sc, c2, c3, l] = v[..] else {
         return Err(format!("expected 5 values B,S,C2,C3,L, found {}", v.len()));
     };
     Ok((
-        sensor,
+        label.trim().to_string(),
         SensorTolerance {
             bias_g: parse_sigma(b)?,
             scale: parse_fraction(sc)?,
@@ -139,20 +143,48 @@ fn parse_sensor(s: &str) -> Result<(Sensor, SensorTolerance), String> {
     ))
 }
 
+/// The row of `label` in `layout`; a label the layout lacks is a usage
+/// error naming the layout's labels.
+fn sensor_row(layout: &Layout, label: &str) -> usize {
+    match layout.sensors().iter().position(|s| s.label == label) {
+        Some(row) => row,
+        None => {
+            let labels = layout.labels().join(" ");
+            let of = if layout.is_nap_3222() {
+                String::new()
+            } else {
+                format!(" in layout {}", layout.name())
+            };
+            usage_error::<Args>(format!(
+                "invalid value for '--sensor <LABEL=B,S,C2,C3,L>': no sensor '{label}'{of}: one \
+                 of {labels}"
+            ))
+        }
+    }
+}
+
 fn run(args: Args) -> Result<()> {
     RunFiles::new()
         .inputs(args.nominal.as_deref())
         .output(args.output.as_deref())
         .check()?;
+    let layout = args.layout.resolve()?;
+    let rows: Vec<(usize, SensorTolerance)> = args
+        .sensor
+        .iter()
+        .map(|(label, t)| (sensor_row(&layout, label), *t))
+        .collect();
     let mut nominal = match &args.nominal {
-        Some(path) => nap_io::erterm::read_error_terms_path(path)?,
+        Some(path) => nap_io::erterm::read_error_terms_path_for(path, &layout)?,
+        // A layout file's positions are fixed: it takes no arms.
+        None if layout.arm_counts() == [0] => {
+            ErrorTerms::perfect_of(layout.clone(), Arms::equal(1.0))
+        }
         None => {
             let arms = args
                 .arms
                 .context("give the moment arms: --arms R or --arms R1,R2,R3 (or --nominal FILE)")?;
-            let mut t = ErrorTerms::perfect(1.0);
-            t.arms = arms;
-            t
+            ErrorTerms::perfect_of(layout.clone(), arms)
         }
     };
     if let Some(arms) = args.arms {
@@ -165,30 +197,62 @@ fn run(args: Args) -> Result<()> {
         cross3: args.cross3.unwrap_or(args.cross),
         location: args.location,
     };
-    let mut sensors = [all; 9];
-    for (s, t) in &args.sensor {
-        sensors[s.row()] = *t;
+    if args.model == ModelArg::Report && !layout.is_nap_3222() {
+        anyhow::bail!(
+            "--model report is Figure 2-2 as printed, the 3-2-2-2's formulas; layout {} has no \
+             printed formulas (use --model exact or first-order)",
+            layout.name()
+        );
     }
-    let tol = Tolerances::per_sensor(sensors, nominal.arms).about(nominal);
+    let mut sensors = vec![all; layout.len()];
+    for (row, t) in &rows {
+        sensors[*row] = *t;
+    }
+    let tol = Tolerances {
+        sensors: sensors.clone(),
+        nominal,
+    };
     let model = args.model.into();
     let a = tol.nominal.arms.0.map(fmt_f64);
-    let mut header = vec![format!(
-        "nap naptol {}: model {}, arms rho_1 {} rho_2 {} rho_3 {} in, nominal {}",
-        env!("CARGO_PKG_VERSION"),
-        match args.model {
-            ModelArg::Exact => "exact",
-            ModelArg::FirstOrder => "first-order",
-            ModelArg::Report => "report",
-        },
-        a[0],
-        a[1],
-        a[2],
-        args.nominal.as_deref().unwrap_or("a perfect package"),
-    )];
-    for (s, t) in Sensor::ALL.iter().zip(&sensors) {
+    let model_name = match args.model {
+        ModelArg::Exact => "exact",
+        ModelArg::FirstOrder => "first-order",
+        ModelArg::Report => "report",
+    };
+    let nominal_name = args.nominal.as_deref().unwrap_or("a perfect package");
+    // The 3-2-2-2's header line stays as it was; another layout's names it.
+    let first = match layout.builtin_kind() {
+        Some(nap_core::layout::Builtin::Nap3222) => format!(
+            "nap naptol {}: model {model_name}, arms rho_1 {} rho_2 {} rho_3 {} in, nominal \
+             {nominal_name}",
+            env!("CARGO_PKG_VERSION"),
+            a[0],
+            a[1],
+            a[2],
+        ),
+        Some(nap_core::layout::Builtin::Coplanar333) => format!(
+            "nap naptol {}: layout 3-3-3, model {model_name}, radius {} in, nominal {nominal_name}",
+            env!("CARGO_PKG_VERSION"),
+            a[0],
+        ),
+        Some(nap_core::layout::Builtin::Six321) => format!(
+            "nap naptol {}: layout 3-2-1, model {model_name}, arms rho_1 {} rho_2 {} in, nominal \
+             {nominal_name}",
+            env!("CARGO_PKG_VERSION"),
+            a[0],
+            a[1],
+        ),
+        None => format!(
+            "nap naptol {}: layout {}, model {model_name}, nominal {nominal_name}",
+            env!("CARGO_PKG_VERSION"),
+            layout.name(),
+        ),
+    };
+    let mut header = vec![first];
+    for (s, t) in layout.sensors().iter().zip(&sensors) {
         header.push(format!(
             "sensor {}: sigma bias {} g, scale {}, cross2 {}, cross3 {}, location {} in",
-            s.label(),
+            s.label,
             fmt_f64(t.bias_g),
             fmt_f64(t.scale),
             fmt_f64(t.cross2),

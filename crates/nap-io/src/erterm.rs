@@ -22,6 +22,13 @@
 //! FTIME and then the layout's arms: for 3-3-3 one radius, for 3-2-1 one R
 //! or the two arms on x and y, for a layout file none (its positions are
 //! fixed). docs/FORMATS.md has the rows of each layout.
+//!
+//! A comment line `* layout NAME` (or `# layout NAME`) anywhere in the file
+//! says which layout its rows are for; read for another layout the file is
+//! refused (nine rows of a 3-3-3 package read as a 3-2-2-2 one would give
+//! wrong answers without a word). nap writes it for every layout but the
+//! 3-2-2-2, whose files, the report's, carry none; a file without it is
+//! taken for the layout asked.
 
 use crate::error::{FormatError, ParseError};
 use crate::numbers::{parse_numbers_into, parse_row, write_row, LineReader};
@@ -82,7 +89,8 @@ pub fn read_error_terms_for(
 ) -> Result<ErrorTerms, FormatError> {
     let mut lines = LineReader::new(r, name);
     let nap = layout.is_nap_3222();
-    if !lines.next_data_line()? {
+    let mut tag = TagCheck::new(layout);
+    if !tag.next_data_line(&mut lines)? {
         let expected = if nap {
             "the header line STIME, DTIME, FTIME, R".to_string()
         } else {
@@ -125,7 +133,7 @@ pub fn read_error_terms_for(
     let count = layout.len();
     let mut rows = vec![[0.0; 7]; count];
     for (found, (row, sensor)) in rows.iter_mut().zip(layout.sensors()).enumerate() {
-        if !lines.next_data_line()? {
+        if !tag.next_data_line(&mut lines)? {
             return Err(lines.error(ParseError::MissingRows {
                 expected: count,
                 found,
@@ -134,7 +142,7 @@ pub fn read_error_terms_for(
         parse_row(lines.text(), row, || row_names(&sensor.label)).map_err(|k| lines.error(k))?;
     }
 
-    if lines.next_data_line()? {
+    if tag.next_data_line(&mut lines)? {
         let (expected, found) = if nap {
             (
                 "only comments after the nine error rows".into(),
@@ -159,6 +167,60 @@ pub fn read_error_terms_for(
         layout: layout.clone(),
         rows,
     })
+}
+
+/// The word of a layout comment line (`* layout 3-3-3`).
+const LAYOUT_TAG: &str = "layout";
+
+/// Reads data lines while checking every comment line that names a layout
+/// against the one asked for.
+struct TagCheck<'a> {
+    layout: &'a Layout,
+}
+
+impl<'a> TagCheck<'a> {
+    fn new(layout: &'a Layout) -> Self {
+        TagCheck { layout }
+    }
+
+    /// [`LineReader::next_data_line`], refusing a `layout` comment that
+    /// names another layout.
+    fn next_data_line<R: BufRead>(
+        &mut self,
+        lines: &mut LineReader<R>,
+    ) -> Result<bool, FormatError> {
+        while lines.next_line()? {
+            let text = lines.text();
+            if !crate::numbers::is_comment_or_blank(text) {
+                return Ok(true);
+            }
+            let body = text.trim_start().trim_start_matches(['*', '#']).trim();
+            let mut words = body.split_whitespace();
+            if words.next() == Some(LAYOUT_TAG) {
+                if let (Some(named), None) = (words.next(), words.next()) {
+                    if named != self.layout.name() {
+                        return Err(lines.error(ParseError::Unexpected {
+                            expected: format!(
+                                "the error terms of a {} package",
+                                self.layout.name()
+                            ),
+                            found: format!(
+                                "a file for layout {named} (give --layout {named}, or the file \
+                                 of this package)"
+                            ),
+                        }));
+                    }
+                }
+            }
+        }
+        Ok(false)
+    }
+}
+
+/// The comment line that says which layout an error file is for (none for
+/// the 3-2-2-2, whose files are the report's).
+pub fn layout_comment(layout: &Layout) -> Option<String> {
+    (!layout.is_nap_3222()).then(|| format!("{LAYOUT_TAG} {}", layout.name()))
 }
 
 /// The names of a sensor's seven values, e.g. `E120 E121 E122 E123 S121
@@ -211,6 +273,9 @@ pub fn write_error_terms<S: AsRef<str>>(
         for line in c.as_ref().lines() {
             writeln!(w, "* {line}")?;
         }
+    }
+    if let Some(tag) = layout_comment(&e.layout) {
+        writeln!(w, "* {tag}")?;
     }
     let a = e.arms.0;
     match e.layout.builtin_kind() {
@@ -444,6 +509,89 @@ mod tests {
                 layout: Layout::nap_3222(),
                 rows: rows.to_vec(),
             })
+    }
+
+    #[test]
+    fn other_layouts_have_their_rows_and_arms() {
+        let l333 = Layout::coplanar_333();
+        let rows = |n: usize| "0,0,0,0,0,0,0\n".repeat(n);
+        let e = read_error_terms_for(format!("0,0.001,0.1,4\n{}", rows(9)).as_bytes(), "e", &l333)
+            .unwrap();
+        assert_eq!((e.arms.of(1), e.rows.len()), (4.0, 9));
+        // 3-3-3 takes one radius only.
+        let err = read_error_terms_for(
+            format!("0,0.001,0.1,4,4,4\n{}", rows(9)).as_bytes(),
+            "e",
+            &l333,
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            err,
+            "e:1: expected 4 (STIME, DTIME, FTIME, R (the radius)) for layout 3-3-3, found 6 numbers"
+        );
+        // 3-2-1: one R or the two arms, and six rows (a seventh is refused).
+        let l321 = Layout::six_321();
+        let e = read_error_terms_for(
+            format!("0,0.001,0.1,1.5,2.5\n{}", rows(6)).as_bytes(),
+            "e",
+            &l321,
+        )
+        .unwrap();
+        assert_eq!((e.arms.of(1), e.arms.of(2)), (1.5, 2.5));
+        let err = read_error_terms_for(
+            format!("0,0.001,0.1,1.5\n{}", rows(7)).as_bytes(),
+            "e",
+            &l321,
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(
+            err,
+            "e:8: expected only comments after the 6 error rows of layout 3-2-1, found row 7"
+        );
+        let err = read_error_terms_for(
+            format!("0,0.001,0.1,1.5\n{}", rows(5)).as_bytes(),
+            "e",
+            &l321,
+        )
+        .unwrap_err()
+        .to_string();
+        assert_eq!(err, "e:6: expected 6 error rows, found 5");
+        // The rows' names in messages are the layout's labels.
+        let bad = format!("0,0.001,0.1,4\n{}0,0,0\n", rows(3));
+        let err = read_error_terms_for(bad.as_bytes(), "e", &l333)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("E210 E211 E212 E213 S211 S212 S213"), "{err}");
+    }
+
+    #[test]
+    fn a_layout_comment_must_name_the_layout_read() {
+        let l333 = Layout::coplanar_333();
+        let mut e = ErrorTerms::perfect_of(l333.clone(), Arms::equal(4.0));
+        e.rows[3][0] = 2.5;
+        let mut text = Vec::new();
+        write_error_terms(&mut text, &e, &["a 3-3-3 package"]).unwrap();
+        let text = String::from_utf8(text).unwrap();
+        assert!(text.contains("* layout 3-3-3\n"), "{text}");
+        assert_eq!(
+            read_error_terms_for(text.as_bytes(), "e", &l333).unwrap(),
+            e
+        );
+        // Nine rows of the same shape, read as a 3-2-2-2 package: refused.
+        let err = read_error_terms(text.as_bytes(), "e")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            err,
+            "e:2: expected the error terms of a 3-2-2-2 package, found a file for layout 3-3-3 \
+             (give --layout 3-3-3, or the file of this package)"
+        );
+        // The 3-2-2-2's own files carry no such line: written as before.
+        let mut plain = Vec::new();
+        write_error_terms(&mut plain, &ErrorTerms::perfect(1.5), &["x"]).unwrap();
+        assert!(!String::from_utf8(plain).unwrap().contains("layout"));
     }
 
     proptest! {

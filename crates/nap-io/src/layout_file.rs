@@ -97,7 +97,10 @@ pub fn read_layout(text: &str, name: &str) -> Result<Layout, LayoutFileError> {
     };
     let raw: Raw = toml::from_str(text).map_err(|e| {
         let at = e.span().map_or(0, |s| s.start);
-        invalid(at, crate::description::error::tidy_toml_message(e.message()))
+        invalid(
+            at,
+            crate::description::error::tidy_toml_message(e.message()),
+        )
     })?;
     let layout_name = match &raw.name {
         Some(n) if !n.get_ref().trim().is_empty() && !n.get_ref().contains(char::is_control) => {

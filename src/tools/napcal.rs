@@ -4,7 +4,7 @@
 
 use crate::cli::{
     error_terms, main_with, parse_finite, parse_hinted, parse_step, trace, wrong_tool, FlagHint,
-    FormatArg, ModelArg, SampleLimit,
+    FormatArg, LayoutFlag, ModelArg, SampleLimit,
 };
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
@@ -172,6 +172,8 @@ struct PlanArgs {
     /// The bound on the samples of all the records together.
     #[command(flatten)]
     limit: SampleLimit,
+    #[command(flatten)]
+    layout: LayoutFlag,
 }
 
 /// Tips for flags napcal does not have, where clap's guess would mislead
@@ -331,7 +333,22 @@ fn plan(args: PlanArgs) -> Result<()> {
     };
     let (dir, format) = (Path::new(&args.dir), args.format.into());
     check_plan(&args.errfile, dir, &campaign, format, &args.limit)?;
-    let terms = nap_io::erterm::read_error_terms_path(&args.errfile)
+    let layout = args.layout.resolve()?;
+    if args.model == ModelArg::Report && !layout.is_nap_3222() {
+        anyhow::bail!(
+            "--model report is Figure 2-2 as printed, the 3-2-2-2's formulas; layout {} has no \
+             printed formulas (use --model exact or first-order)",
+            layout.name()
+        );
+    }
+    if args.format == FormatArg::Report && !layout.is_nap_3222() {
+        anyhow::bail!(
+            "--format report is NAPLABG's layout, whose header holds a 3-2-2-2's nine error-term \
+             rows; layout {} writes csv",
+            layout.name()
+        );
+    }
+    let terms = nap_io::erterm::read_error_terms_path_for(&args.errfile, &layout)
         .map_err(|e| wrong_tool(e.into(), &args.errfile, error_terms))?;
     let coef = Coefficients::from_error_terms(&terms, args.model.into());
     let noise = Noise {

@@ -6,7 +6,9 @@
 # rerun the report's own programs as listed (scripts/naplabg.awk and
 # napfld --method rk4-frozen), the sample rate Section 5.3's "< 10 g" needs,
 # the sample-rate study, the unused matrices and the Table 3-1 campaign
-# against kinematics; then a worked head impact
+# against kinematics; then Appendix A's Section 4, the stability of the
+# arrays that integrate the angular velocity (scripts/appendix-a-studies.sh);
+# then a worked head impact
 # through napcfc, napfld --at and napinj (scripts/head-impact-example.sh).
 # The report's figures are redrawn from these runs into docs/figures/
 # (scripts/report-figures.sh) and linked from the tables.
@@ -71,7 +73,14 @@ A-64..A-76), is reproduced by a test rather than by runs of the tools: its
 table is [VERIFICATION-APPENDIX-A.md](VERIFICATION-APPENDIX-A.md), which
 `cargo test -p nap-core --test tests -- appendix_a::` checks (and rewrites with
 `NAP_BLESS=1`), with what the printed values need and where they slip
-(docs/DEVIATIONS.md, sections 18-20; docs/UNCERTAINTY.md).
+(docs/DEVIATIONS.md, sections 18-20; docs/UNCERTAINTY.md). The same for
+the coplanar 3-3-3 array of Appendix A2 (Tables A2-3 and A2-4, from the
+kinematics of the array, its Tables A2-2 and A4-2 checked term by term):
+[VERIFICATION-APPENDIX-A2.md](VERIFICATION-APPENDIX-A2.md), by
+`cargo test -p nap-core --test tests -- appendix_a2::` (DEVIATIONS 21-24).
+Appendix A's Section 4, the growth of the errors of the arrays that
+integrate the angular velocity, is rerun through the tools near the end
+of this page.
 
 ## Tests 1-7: coordinate system and worst-case angular input (Section 6.1.1)
 
@@ -711,6 +720,10 @@ done | sort -t'|' -k1,1 -k2,2n | awk -F'|' -v claims="$(printf '%s\n' "${claims[
   { if ($1 != key) { flush(); key = $1; runs = $2; ex = $3; dvs = $4 }
     else { runs = runs ", " $2; if ($3 != ex) ex = ex "; " $3; if ($4 != dvs) dvs = dvs ", " $4 } }
   END { flush() }'
+
+# Appendix A Section 1 and Section 4: the arrays that integrate the angular
+# velocity, through the tools (their figures into docs/figures).
+scripts/appendix-a-studies.sh "$bin" "$work" docs/figures
 
 # The worked head impact: filtering, correction, the CG
 # transfer and the criteria (its own section, after the report's).

@@ -15,8 +15,13 @@
 //! the same recursion as `field::field_run` with `Method::Euler`, so that the
 //! two differ only by the rounding of the arithmetic.
 
+use crate::field::field_run;
+use crate::grid::TimeGrid;
+use crate::run::Method;
+use crate::signal::Signal;
 use crate::system::FieldMatrices;
 use crate::{Vec3, Vec6};
+use std::convert::Infallible;
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A double-double number `hi + lo`.
@@ -165,6 +170,43 @@ pub fn euler_dd(fm: &FieldMatrices, times: &[f64], m: &[Vec6], omega0: &Vec3) ->
         }
     }
     out
+}
+
+/// A record given sample by sample at the times of a grid, for a run that
+/// asks for those times only (Euler does).
+struct OnGrid<'a> {
+    times: &'a [f64],
+    m: &'a [Vec6],
+    next: usize,
+}
+
+impl Signal for OnGrid<'_> {
+    type Error = Infallible;
+    fn at(&mut self, t: f64) -> Result<Vec6, Infallible> {
+        while self.next + 1 < self.times.len() && self.times[self.next] < t {
+            self.next += 1;
+        }
+        Ok(self.m[self.next])
+    }
+}
+
+/// The same Euler field run in f64, by `field::field_run` (what napfld
+/// `--method euler` runs): the corrected angular acceleration at every
+/// sample of `m` on `grid` (whose times are `times`).
+pub fn euler_f64(
+    fm: &FieldMatrices,
+    grid: TimeGrid,
+    times: &[f64],
+    m: &[Vec6],
+    omega0: &Vec3,
+) -> Vec<Vec3> {
+    let signal = OnGrid { times, m, next: 0 };
+    field_run(*fm, signal, grid, Method::Euler, *omega0)
+        .map(|s| match s {
+            Ok(s) => s.truth.fixed_rows::<3>(0).into_owned(),
+            Err(never) => match never {},
+        })
+        .collect()
 }
 
 #[cfg(test)]

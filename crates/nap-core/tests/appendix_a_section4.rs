@@ -16,8 +16,7 @@ use nap_core::layout::{Builtin, Layout};
 use nap_core::signal::Signal;
 use nap_core::system::FieldMatrices;
 use nap_core::{
-    field_run, lab_run, Arms, Coefficients, ErrorTerms, Method, Model, SystemMatrices, TimeGrid,
-    Vec3, Vec6,
+    lab_run, Arms, Coefficients, ErrorTerms, Model, SystemMatrices, TimeGrid, Vec3, Vec6,
 };
 use std::convert::Infallible;
 
@@ -29,36 +28,10 @@ fn perfect(b: Builtin, r: f64) -> FieldMatrices {
         .unwrap()
 }
 
-/// A record given sample by sample on a grid, evaluated at grid times only
-/// (Euler asks for no other).
-struct OnGrid {
-    times: Vec<f64>,
-    m: Vec<Vec6>,
-    next: usize,
-}
-
-impl Signal for OnGrid {
-    type Error = Infallible;
-    fn at(&mut self, t: f64) -> Result<Vec6, Infallible> {
-        while self.times[self.next] < t {
-            self.next += 1;
-        }
-        assert_eq!(self.times[self.next], t, "Euler asks for grid times only");
-        Ok(self.m[self.next])
-    }
-}
-
 /// The f64 Euler estimates (angular) of the record `m` on `grid`.
 fn euler_f64(fm: FieldMatrices, grid: TimeGrid, m: Vec<Vec6>) -> (Vec<f64>, Vec<Vec3>) {
     let times: Vec<f64> = (0..grid.len()).map(|i| grid.t(i)).collect();
-    let signal = OnGrid {
-        times: times.clone(),
-        m,
-        next: 0,
-    };
-    let est = field_run(fm, signal, grid, Method::Euler, Vec3::zeros())
-        .map(|s| s.unwrap().truth.fixed_rows::<3>(0).into_owned())
-        .collect();
+    let est = nap_core::dd::euler_f64(&fm, grid, &times, &m, &Vec3::zeros());
     (times, est)
 }
 
